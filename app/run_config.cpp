@@ -144,6 +144,8 @@ RunConfig read_run_config(const std::string& text, const std::string& name,
     d->finish();
   }
   read_vehicle_section(root, files, diag, rc.vehicle);
+  read_sensors_section(root, files, diag, rc.sensors);
+  rc.sensors.config.periscope = rc.vehicle.vehicle.periscope;
   if (auto c = root.table("can", false)) panels_can::read_can_config(*c, rc.can);
   root.finish();
   return rc;

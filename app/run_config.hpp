@@ -7,6 +7,7 @@
 
 #include "app/vehicle_setup.hpp"
 #include "app/scripted_ownship.hpp"
+#include "app/sensors_setup.hpp"
 #include "config/toml_reader.hpp"
 #include "hal/realtime.hpp"
 #include "kernel/crew/crew_config.hpp"
@@ -35,6 +36,7 @@ struct RunConfig {
   net::dds::DdsConfig dds;
   VehicleSetup vehicle;           // [vehicle]: the vehicle file and initial state
   panels_can::CanConfig can;     // [can]: console bus, candump log/replay
+  SensorsSetup sensors;          // [sensors]: sonar file, sea state, visibility (+ the vehicle's [periscope])
   std::string effective_text;  // the merged TOML this config was read from
 };
 

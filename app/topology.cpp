@@ -8,6 +8,7 @@
 #include "app/scripted_ownship.hpp"
 #include "dynamics/frames.hpp"
 #include "net/dis/dis_component.hpp"
+#include "net/dis/dis_contacts.hpp"
 #include "net/dis/udp_transport.hpp"
 
 #include "kernel/scenario_source.hpp"
@@ -158,6 +159,17 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
       return nullptr;
     }
     t->kernel_->add_source(t->dds_.get());
+  }
+
+  // Sensors: after the vehicle and DIS in the step phase (own ship and contacts of this
+  // tick); the crew copies their readout into the master state in emit.
+  if (cfg.sensors.enabled) {
+    if (t->dis_ != nullptr) t->contacts_ = std::make_unique<net::dis::DisContacts>(t->dis_->remote_entities(), origin);
+    auto s = std::make_unique<kernel::sensors::SensorsComponent>(cfg.sensors.config, t->controls_, t->ownship_,
+                                                                 t->contacts_.get(), t->kernel_->rejections());
+    t->sensors_ = s.get();
+    t->crew_->set_sensor_readout(&s->readout());
+    t->components_.push_back(std::move(s));
   }
 
   // Components, in tick order.

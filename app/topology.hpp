@@ -28,8 +28,10 @@
 
 namespace keel::net::dis {
 class DisComponent;
+class DisContacts;
 class UdpTransport;
 }  // namespace keel::net::dis
+#include "kernel/sensors/sensors.hpp"
 #include "net/dds/bridge.hpp"
 #include "panels_can/consoles.hpp"
 
@@ -71,6 +73,8 @@ class Topology {
   net::dds::Bridge* dds() noexcept { return dds_.get(); }
   kernel::Vehicle* vehicle() noexcept { return vehicle_.get(); }
   CsvWriter* csv() noexcept { return csv_.get(); }
+  // Periscope, sonar, trackers, target motion analysis (nullptr when [sensors] enabled = false).
+  kernel::sensors::SensorsComponent* sensors() noexcept { return sensors_; }
   // CAN: the console bus (live with [can] bus set), the candump replay, the decoder.
   hal::CanBus* can_bus() noexcept { return can_bus_.get(); }
   hal::CandumpReplaySource* can_replay() noexcept { return can_replay_.get(); }
@@ -109,6 +113,8 @@ class Topology {
   std::unique_ptr<panels_can::CanMasterOut> can_out_;
   net::dis::DisComponent* dis_ = nullptr;                   // owned by components_
   std::unique_ptr<net::dis::UdpTransport> dis_transport_;  // outlives the kernel's use of it
+  std::unique_ptr<net::dis::DisContacts> contacts_;         // the DIS table as the sensors' contact list
+  kernel::sensors::SensorsComponent* sensors_ = nullptr;    // owned by components_
   std::unique_ptr<net::dds::Bridge> dds_;  // live mode with [dds] enabled: source and last component
 };
 

@@ -58,6 +58,13 @@ constexpr std::array kUnits{
     Entry{"Hz", {Dimension::kFrequency, 1.0}},
     Entry{"1/s", {Dimension::kPerSecond, 1.0}},
     Entry{"1/min", {Dimension::kPerSecond, 1.0 / 60.0}},
+    Entry{"km", {Dimension::kLength, 1000.0}},
+    Entry{"nmi", {Dimension::kLength, 1852.0}},
+    Entry{"mrad", {Dimension::kAngle, 1e-3}},
+    Entry{"arcmin", {Dimension::kAngle, kPi / 180.0 / 60.0}},
+    Entry{"dB", {Dimension::kDecibel, 1.0}},
+    Entry{"dB/m", {Dimension::kAttenuation, 1.0}},
+    Entry{"dB/km", {Dimension::kAttenuation, 1e-3}},
 };
 
 }  // namespace

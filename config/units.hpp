@@ -29,6 +29,8 @@ enum class Dimension : int {
   kFrequency = 16,   // Hz
   kFraction = 17,    // 0..1 per second rates etc. are written as "1/s"
   kPerSecond = 18,   // 1/s
+  kDecibel = 19,     // dB (a level: sonar source, noise, loss; its reference named in `source`)
+  kAttenuation = 20, // dB/m (absorption)
 };
 
 struct UnitInfo {

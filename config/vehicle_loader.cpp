@@ -1,5 +1,7 @@
 #include "config/vehicle_loader.hpp"
 
+#include "config/sensors_loader.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -165,6 +167,7 @@ std::optional<VehicleFile> load_vehicle(Table root, Diagnostics& diag) {
     p.max_step_s = t->quantity("max_step", Dimension::kTime, 1e-4, 1.0, true);
     t->finish();
   }
+  if (auto t = root.table("periscope", false)) read_periscope(*t, p.hull_height_m, vf.periscope);
   if (auto t = root.table("surface")) {
     p.surface_damping_ratio = t->quantity("damping_ratio", Dimension::kNone, 0.0, 2.0, true);
     t->finish();

@@ -16,6 +16,7 @@
 
 #include "config/toml_reader.hpp"
 #include "dynamics/params.hpp"
+#include "kernel/sensors/sensors_config.hpp"
 
 namespace keel::config {
 
@@ -23,6 +24,7 @@ struct VehicleFile {
   std::string name;
   std::string origin;
   dynamics::VehicleParams params;
+  kernel::sensors::PeriscopeConfig periscope;  // [periscope] (optional: present = false)
 };
 
 // Reads a vehicle file held in memory (`file` names it in messages).

@@ -54,6 +54,11 @@ enum class Field : uint8_t {
   kTomahawkLaunch,
   kHarpoonBearingDeg,
   kHarpoonLaunch,
+  // Officer of the Deck: optics, stadimeter, target motion analysis (kernel/sensors)
+  kPeriscopeZoom,
+  kStadimeterHeightM,
+  kTmaTracker,
+  kSolutionSend,
   kCount
 };
 inline constexpr size_t kFieldCount = static_cast<size_t>(Field::kCount);
@@ -74,6 +79,7 @@ inline constexpr std::array<std::string_view, 9> kEotNames{
     "stop",         "ahead_1_3", "ahead_2_3", "ahead_standard", "ahead_full",
     "ahead_flank",  "back_1_3",  "back_2_3",  "back_full"};
 inline constexpr std::array<std::string_view, 2> kPeriscopeNames{"lower", "raise"};
+inline constexpr std::array<std::string_view, 2> kZoomNames{"low", "high"};
 
 struct FieldInfo {
   Field field;
@@ -112,6 +118,10 @@ inline constexpr std::array<FieldInfo, kFieldCount> kFields{{
     {Field::kTomahawkLaunch, "tomahawk_launch", FieldKind::kEvent, 0, 1, "", {}, 0},
     {Field::kHarpoonBearingDeg, "harpoon_bearing_deg", FieldKind::kNumber, 0, 360, "deg", {}, 0},
     {Field::kHarpoonLaunch, "harpoon_launch", FieldKind::kEvent, 0, 1, "", {}, 0},
+    {Field::kPeriscopeZoom, "periscope_zoom", FieldKind::kEnum, 0, 1, "", kZoomNames, 0},
+    {Field::kStadimeterHeightM, "stadimeter_height_m", FieldKind::kNumber, 0, 60, "m", {}, 0},
+    {Field::kTmaTracker, "tma_tracker", FieldKind::kNumber, 0, 16, "", {}, 0},
+    {Field::kSolutionSend, "solution_send", FieldKind::kEvent, 0, 1, "", {}, 0},
 }};
 
 constexpr const FieldInfo& info(Field f) noexcept { return kFields[static_cast<size_t>(f)]; }

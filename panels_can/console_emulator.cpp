@@ -216,6 +216,35 @@ void ConsoleEmulator::on_frame(const hal::CanFrame& f, int64_t now_ms) noexcept 
       v.true_bearing_deg = sig(f, *m, s::true_bearing_deg);
       v.mark_range_valid = u8(s::mark_range_valid) != 0;
       v.mark_range_m = sig(f, *m, s::mark_range_m);
+      setc(Field::kPeriscopeZoom, s::periscope_zoom);
+      setc(Field::kStadimeterHeightM, s::stadimeter_height_m);
+      v.mast = u8(s::mast);
+      break;
+    }
+    case dbc::kMsMark: {
+      namespace s = dbc::MsMark;
+      v.mark_bearing_deg = sig(f, *m, s::mark_bearing_deg);
+      v.mark_bearing_sigma_deg = sig(f, *m, s::mark_bearing_sigma_deg);
+      v.mark_range_sigma_m = sig(f, *m, s::mark_range_sigma_m);
+      v.mark_tracker = u8(s::mark_tracker);
+      v.mark_source = u8(s::mark_source);
+      v.alarm_mast_too_fast = u8(s::alarm_mast_too_fast) != 0;
+      v.alarm_head_under = u8(s::alarm_head_under) != 0;
+      v.last_refusal = u8(s::last_refusal);
+      v.in_view = u8(s::in_view);
+      v.marks = static_cast<uint32_t>(get_raw(f.payload(), m->signals[s::marks]));
+      break;
+    }
+    case dbc::kMsSolution: {
+      namespace s = dbc::MsSolution;
+      v.solution_tracker = u8(s::solution_tracker);
+      v.solution_valid = u8(s::solution_valid) != 0;
+      v.solution_converged = u8(s::solution_converged) != 0;
+      v.solution_range_m = sig(f, *m, s::solution_range_m);
+      v.solution_range_sigma_m = sig(f, *m, s::solution_range_sigma_m);
+      v.solution_course_deg = sig(f, *m, s::solution_course_deg);
+      v.solution_speed_kn = sig(f, *m, s::solution_speed_kn);
+      v.solution_course_sigma_deg = sig(f, *m, s::solution_course_sigma_deg);
       break;
     }
     case dbc::kMsWeapons: {
@@ -265,7 +294,7 @@ void ConsoleEmulator::on_frame(const hal::CanFrame& f, int64_t now_ms) noexcept 
     default:
       return;
   }
-  v.have = static_cast<uint8_t>(v.have | (1u << (idx - dbc::kMsHelm)));
+  v.have = static_cast<uint16_t>(v.have | (1u << (idx - dbc::kMsHelm)));
   ++v.frames;
   v.last_rx_ms = now_ms;
   // Roles this station does not hold: its settings follow the master state.

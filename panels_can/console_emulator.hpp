@@ -43,6 +43,17 @@ struct MasterView {
   double actual_rpm = 0, pitch_deg = 0;
   double true_bearing_deg = 0, mark_range_m = 0;
   bool mark_range_valid = false;
+  uint8_t mast = 0;  // 0 lowered, 1 raising, 2 raised, 3 lowering
+  // MsMark: the last mark, periscope alarms and refusals.
+  double mark_bearing_deg = 0, mark_bearing_sigma_deg = 0, mark_range_sigma_m = 0;
+  uint8_t mark_tracker = 0, mark_source = 0, last_refusal = 0, in_view = 0;
+  bool alarm_mast_too_fast = false, alarm_head_under = false;
+  uint32_t marks = 0;
+  // MsSolution: the target motion analysis solution.
+  uint8_t solution_tracker = 0;
+  bool solution_valid = false, solution_converged = false;
+  double solution_range_m = 0, solution_range_sigma_m = 0, solution_course_deg = 0, solution_speed_kn = 0,
+         solution_course_sigma_deg = 0;
   std::array<uint8_t, 3> holder{kHolderNone, kHolderNone, kHolderNone};
   bool alarm_console_lost = false, alarm_inputs_refused = false, alarm_autohelm = false;
   bool alarm_bench_mode = false, alarm_no_keys = false;
@@ -58,7 +69,7 @@ struct MasterView {
   std::array<Station, 16> stations{};
   uint64_t frames = 0;        // master-state frames received
   int64_t last_rx_ms = -1;
-  uint8_t have = 0;           // bit per MsXxx message received at least once
+  uint16_t have = 0;          // bit per MsXxx message received at least once
 };
 
 struct ConsoleOptions {

@@ -1,5 +1,6 @@
 #include "panels_can/consoles.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "panels_can/codec.hpp"
@@ -282,8 +283,45 @@ size_t CanMasterOut::encode_master(const crew::MasterState& ms, std::span<hal::C
     put(b, s::periscope_azimuth_deg, ctl(Field::kPeriscopeAzimuthDeg));
     put(b, s::periscope_elevation_deg, ctl(Field::kPeriscopeElevationDeg));
     put(b, s::true_bearing_deg, wrap360(own_.heading_rad * kRadToDeg + ctl(Field::kPeriscopeAzimuthDeg)));
-    put(b, s::mark_range_valid, 0);
-    put(b, s::mark_range_m, 0);
+    const auto& mk = ms.sensors.last_mark;
+    const bool range_ok = mk.valid != 0 && mk.range_valid != 0;
+    put(b, s::mark_range_valid, range_ok ? 1 : 0);
+    put(b, s::mark_range_m, range_ok ? std::clamp(mk.range_m, 0.0, 65535.0) : 0.0);
+    put(b, s::periscope_zoom, ctl(Field::kPeriscopeZoom));
+    put(b, s::mast, ms.sensors.mast);
+    put(b, s::stadimeter_height_m, ctl(Field::kStadimeterHeightM));
+    emit_frame(b);
+  }
+  {
+    ConsoleFrameBuilder b(dbc::kMessages[dbc::kMsMark], 0);
+    namespace s = dbc::MsMark;
+    const auto& se = ms.sensors;
+    const auto& mk = se.last_mark;
+    put(b, s::mark_bearing_deg, mk.valid != 0 ? wrap360(mk.bearing_deg) : 0.0);
+    put(b, s::mark_bearing_sigma_deg, std::clamp(mk.bearing_sigma_deg, 0.0, 2.55));
+    put(b, s::mark_range_sigma_m, std::clamp(mk.range_sigma_m, 0.0, 4095.0));
+    put(b, s::mark_tracker, mk.tracker);
+    put(b, s::mark_source, mk.source);
+    put(b, s::alarm_mast_too_fast, (se.alarms & 1u) != 0 ? 1 : 0);
+    put(b, s::alarm_head_under, (se.alarms & 2u) != 0 ? 1 : 0);
+    put(b, s::last_refusal, se.last_refusal);
+    put(b, s::in_view, std::min<uint32_t>(se.in_view, 15));
+    put(b, s::marks, std::min<uint32_t>(se.marks, 65535));
+    emit_frame(b);
+  }
+  {
+    ConsoleFrameBuilder b(dbc::kMessages[dbc::kMsSolution], 0);
+    namespace s = dbc::MsSolution;
+    const auto& so = ms.sensors.solution;
+    const bool ok = so.valid != 0;
+    put(b, s::solution_tracker, so.tracker);
+    put(b, s::solution_valid, ok ? 1 : 0);
+    put(b, s::solution_converged, so.converged);
+    put(b, s::solution_range_m, ok ? std::clamp(so.range_m, 0.0, 131070.0) : 0.0);
+    put(b, s::solution_range_sigma_m, ok ? std::clamp(so.range_sigma_m, 0.0, 20475.0) : 0.0);
+    put(b, s::solution_course_deg, ok ? wrap360(so.course_deg) : 0.0);
+    put(b, s::solution_speed_kn, ok ? std::clamp(so.speed_kn, 0.0, 51.1) : 0.0);
+    put(b, s::solution_course_sigma_deg, ok ? std::clamp(so.course_sigma_deg, 0.0, 127.0) : 0.0);
     emit_frame(b);
   }
   {
@@ -351,7 +389,7 @@ void CanMasterOut::emit(const kernel::TickContext& ctx) noexcept {
   last_generation_ = gen;
   last_bus_state_ = shown;
   last_master_ns_ = t;
-  std::array<hal::CanFrame, 8 + crew::kMaxStations + 1> frames{};
+  std::array<hal::CanFrame, 16 + crew::kMaxStations + 1> frames{};
   const size_t n = encode_master(arbiter_.last_master(), frames);
   for (size_t i = 0; i < n; ++i) {
     if (tx_->transmit(frames[i])) {

@@ -515,6 +515,7 @@ void Arbiter::emit(const TickContext& ctx) noexcept {
     st.last_claim_holder = s.last_claim_holder;
     st.last_counter = s.id == kScenarioStation ? 0 : auth_.last_counter(s.id);
   }
+  if (sensor_readout_ != nullptr) m.sensors = *sensor_readout_;
   master_box_.write(m);
   for (size_t i = 0; i < ring_count_; ++i) rings_[i]->push(m);
 }

@@ -72,6 +72,8 @@ class Arbiter final : public Component {
   [[nodiscard]] bool configure(std::string& error);
   // Configure phase: a ring of master states for one reader thread (CAN, DDS emitters).
   MasterRing* add_master_reader();
+  // Configure phase: the sensors' readout (kernel/sensors), copied into every master state.
+  void set_sensor_readout(const sensors::SensorReadout* readout) noexcept { sensor_readout_ = readout; }
 
   [[nodiscard]] std::string_view name() const noexcept override { return "crew"; }
   void freeze() override;
@@ -189,6 +191,7 @@ class Arbiter final : public Component {
   size_t held_slots_ = 0;
 
   MasterState master_{};
+  const sensors::SensorReadout* sensor_readout_ = nullptr;
   Mailbox<MasterState> master_box_;
   std::array<std::unique_ptr<MasterRing>, kMaxMasterReaders> rings_{};
   size_t ring_count_ = 0;

@@ -13,6 +13,7 @@
 #include "kernel/control_fields.hpp"
 #include "kernel/crew/auth.hpp"
 #include "kernel/crew/roles.hpp"
+#include "kernel/sensors/readout.hpp"
 
 namespace keel::kernel::crew {
 
@@ -52,6 +53,7 @@ struct MasterState {
   uint16_t reserved = 0;
   uint64_t refused_total = 0;                 // crew refusals since start (all reasons)
   std::array<StationStatus, kMaxStations + 1> stations{};  // [0] = scenario station
+  sensors::SensorReadout sensors{};  // periscope, last mark, trackers, solution (kernel/sensors)
 };
 
 }  // namespace keel::kernel::crew

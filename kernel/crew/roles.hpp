@@ -127,6 +127,12 @@ inline constexpr std::array<Authority, kFieldCount> kAuthority{{
     {Field::kTomahawkLaunch, Role::kWeapons, RangeRule::kRefuse},
     {Field::kHarpoonBearingDeg, Role::kWeapons, RangeRule::kWrap360},
     {Field::kHarpoonLaunch, Role::kWeapons, RangeRule::kRefuse},
+    // Officer of the Deck: periscope power, stadimeter masthead height (0: the type
+    // table's), the tracker the target motion analysis shows, sending its solution to fire control.
+    {Field::kPeriscopeZoom, Role::kOod, RangeRule::kRefuse},
+    {Field::kStadimeterHeightM, Role::kOod, RangeRule::kClamp},
+    {Field::kTmaTracker, Role::kOod, RangeRule::kRefuse},
+    {Field::kSolutionSend, Role::kOod, RangeRule::kRefuse},
 }};
 
 constexpr const Authority& authority(Field f) noexcept { return kAuthority[static_cast<size_t>(f)]; }

@@ -96,6 +96,32 @@ J to_json(const MasterStateMsg& m) {
                   {"last_counter", a.last_counter}});
   }
   j["stations"] = st;  // slot 0 (scenario) and the station_count configured stations
+  const auto& se = m.sensors;
+  J tr = J::array();
+  for (const auto& t : se.trackers) {
+    if (t.number == 0) continue;
+    tr.push_back({{"number", t.number}, {"sources", t.sources}, {"held", t.held}, {"observations", t.observations},
+                  {"last_t_ns", t.last_t_ns}, {"bearing_deg", t.bearing_deg}, {"signal_excess_db", t.signal_excess_db}});
+  }
+  const auto& mk = se.last_mark;
+  const auto& so = se.solution;
+  j["sensors"] = {
+      {"periscope_present", se.periscope_present}, {"mast", se.mast}, {"zoom", se.zoom},
+      {"last_refusal", se.last_refusal}, {"alarms", se.alarms}, {"mast_position", se.mast_position},
+      {"magnification", se.magnification}, {"fov_deg", se.fov_deg}, {"azimuth_rel_deg", se.azimuth_rel_deg},
+      {"azimuth_true_deg", se.azimuth_true_deg}, {"elevation_deg", se.elevation_deg},
+      {"head_above_sea_m", se.head_above_sea_m}, {"marks", se.marks}, {"mark_refusals", se.mark_refusals},
+      {"in_view", se.in_view}, {"solutions_sent", se.solutions_sent},
+      {"last_mark",
+       {{"valid", mk.valid}, {"tracker", mk.tracker}, {"source", mk.source}, {"range_valid", mk.range_valid},
+        {"t_ns", mk.t_ns}, {"bearing_deg", mk.bearing_deg}, {"bearing_sigma_deg", mk.bearing_sigma_deg},
+        {"range_m", mk.range_m}, {"range_sigma_m", mk.range_sigma_m}, {"contact", mk.contact}}},
+      {"trackers", tr},
+      {"solution",
+       {{"valid", so.valid}, {"converged", so.converged}, {"tracker", so.tracker}, {"observations", so.observations},
+        {"t_ns", so.t_ns}, {"range_m", so.range_m}, {"range_sigma_m", so.range_sigma_m},
+        {"bearing_deg", so.bearing_deg}, {"course_deg", so.course_deg}, {"course_sigma_deg", so.course_sigma_deg},
+        {"speed_kn", so.speed_kn}, {"speed_sigma_kn", so.speed_sigma_kn}}}};
   return j;
 }
 

@@ -91,6 +91,67 @@ void fill_master_state(const kernel::crew::MasterState& s, MasterStateMsg& o) no
     b.last_claim_holder = a.last_claim_holder;
     b.last_counter = a.last_counter;
   }
+  fill_sensor_readout(s.sensors, o.sensors);
+}
+
+void fill_sensor_readout(const kernel::sensors::SensorReadout& a, keel_msgs_msg_dds__SensorReadout_& b) noexcept {
+  static_assert(std::tuple_size_v<decltype(a.trackers)> == sizeof b.trackers / sizeof b.trackers[0],
+                "SensorReadout_.trackers: kernel::sensors::kReadoutTrackers");
+  b.periscope_present = a.periscope_present;
+  b.mast = a.mast;
+  b.zoom = a.zoom;
+  b.last_refusal = a.last_refusal;
+  b.alarms = a.alarms;
+  b.mast_position = a.mast_position;
+  b.magnification = a.magnification;
+  b.fov_deg = a.fov_deg;
+  b.azimuth_rel_deg = a.azimuth_rel_deg;
+  b.azimuth_true_deg = a.azimuth_true_deg;
+  b.elevation_deg = a.elevation_deg;
+  b.head_above_sea_m = a.head_above_sea_m;
+  b.marks = a.marks;
+  b.mark_refusals = a.mark_refusals;
+  b.in_view = a.in_view;
+  b.solutions_sent = a.solutions_sent;
+  const auto& m = a.last_mark;
+  auto& mo = b.last_mark;
+  mo.valid = m.valid;
+  mo.tracker = m.tracker;
+  mo.source = m.source;
+  mo.range_valid = m.range_valid;
+  mo.t_ns = m.t_ns;
+  mo.bearing_deg = m.bearing_deg;
+  mo.bearing_sigma_deg = m.bearing_sigma_deg;
+  mo.range_m = m.range_m;
+  mo.range_sigma_m = m.range_sigma_m;
+  mo.contact = m.contact;
+  for (size_t i = 0; i < a.trackers.size(); ++i) {
+    const auto& t = a.trackers[i];
+    auto& to = b.trackers[i];
+    to.number = t.number;
+    to.sources = t.sources;
+    to.held = t.held;
+    to.reserved = 0;
+    to.observations = t.observations;
+    to.last_t_ns = t.last_t_ns;
+    to.bearing_deg = t.bearing_deg;
+    to.signal_excess_db = t.signal_excess_db;
+  }
+  const auto& so = a.solution;
+  auto& sb = b.solution;
+  sb.valid = so.valid;
+  sb.converged = so.converged;
+  sb.tracker = so.tracker;
+  sb.reserved = 0;
+  sb.observations = so.observations;
+  sb.t_ns = so.t_ns;
+  sb.range_m = so.range_m;
+  sb.range_sigma_m = so.range_sigma_m;
+  sb.bearing_deg = so.bearing_deg;
+  sb.course_deg = so.course_deg;
+  sb.course_sigma_deg = so.course_sigma_deg;
+  sb.speed_kn = so.speed_kn;
+  sb.speed_sigma_kn = so.speed_sigma_kn;
 }
 
 void copy_remote(const net::dis::RemoteEntity& e, int64_t t_sample_ns, RemoteRecord& r) noexcept {

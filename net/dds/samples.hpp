@@ -17,6 +17,7 @@ namespace keel::net::dds {
 void fill_vehicle_state(const kernel::OwnShip& s, uint64_t tick, VehicleStateMsg& out) noexcept;
 // Every member of the crew master state (I/O thread).
 void fill_master_state(const kernel::crew::MasterState& s, MasterStateMsg& out) noexcept;
+void fill_sensor_readout(const kernel::sensors::SensorReadout& s, keel_msgs_msg_dds__SensorReadout_& out) noexcept;
 
 // Kernel thread -> dds-pub: a plain copy of one remote entity table entry (the table's
 // Eigen members are not trivially copyable), or the marker that ends a round-robin pass.

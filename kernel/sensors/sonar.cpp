@@ -1,0 +1,135 @@
+#include "kernel/sensors/sonar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "kernel/sensors/periscope.hpp"  // wrap_2pi, wrap_pi
+
+namespace keel::kernel::sensors {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+double power_sum_db(double a_db, double b_db) noexcept {
+  return 10.0 * std::log10(std::pow(10.0, a_db / 10.0) + std::pow(10.0, b_db / 10.0));
+}
+int64_t interval_ns(double s) noexcept { return std::max<int64_t>(1, static_cast<int64_t>(std::llround(s * 1e9))); }
+}  // namespace
+
+double Sonar::transmission_loss_db(double range_m) const noexcept {
+  const double r = std::max(range_m, 1.0);
+  return 20.0 * std::log10(r) + s_.absorption_db_per_m * r;
+}
+
+double Sonar::noise_db(double own_speed_mps) const noexcept {
+  const int ss = std::clamp(cfg_.environment.sea_state, 0, kMaxSeaState);
+  return power_sum_db(s_.ambient_db[static_cast<size_t>(ss)], s_.self_noise_db.at(std::fabs(own_speed_mps)));
+}
+
+double Sonar::source_level_db(const ContactType& type, double speed_mps) const noexcept {
+  const ContactTypeInfo* t = find_type(cfg_, type);
+  if (t == nullptr || t->source_level_db.n == 0) return 0.0;  // unknown and silent
+  return t->source_level_db.at(speed_mps);
+}
+
+SonarTerms Sonar::terms(const Contact& c, const OwnShip& own) const noexcept {
+  SonarTerms t;
+  const double range = std::hypot(c.pos_ned_m[0] - own.pos_ned_m[0], c.pos_ned_m[1] - own.pos_ned_m[1],
+                                   c.pos_ned_m[2] - own.pos_ned_m[2]);
+  t.source_level_db = source_level_db(c.type, std::hypot(c.vel_ned_mps[0], c.vel_ned_mps[1]));
+  t.transmission_loss_db = transmission_loss_db(range);
+  t.noise_db = noise_db(own.speed_mps);
+  t.signal_excess_db =
+      t.source_level_db - t.transmission_loss_db - (t.noise_db - s_.directivity_index_db) - s_.detection_threshold_db;
+  return t;
+}
+
+double Sonar::detection_range_m(double source_level_db, double own_speed_mps) const noexcept {
+  const double budget = source_level_db - (noise_db(own_speed_mps) - s_.directivity_index_db) - s_.detection_threshold_db;
+  double lo = 1.0, hi = 1e7;
+  if (transmission_loss_db(lo) > budget) return 0.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-3; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (transmission_loss_db(mid) <= budget ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+bool Sonar::step(const ContactList& contacts, const OwnShip& own, int64_t t_ns, TrackerTable& trackers,
+                 Rng& rng) noexcept {
+  if (!s_.present || t_ns < next_bearing_ns_) return false;
+  next_bearing_ns_ = t_ns + interval_ns(s_.bearing_interval_s);
+  uint64_t held = 0;
+  const size_t n = contacts.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Contact c = contacts.at(i);
+    const double dn = c.pos_ned_m[0] - own.pos_ned_m[0], de = c.pos_ned_m[1] - own.pos_ned_m[1];
+    if (std::hypot(dn, de) > s_.max_range_m) continue;
+    const SonarTerms st = terms(c, own);
+    Tracker* existing = nullptr;
+    if (st.signal_excess_db < 0) {
+      if (const Tracker* t = trackers.find_contact(c.id)) {
+        existing = trackers.number(t->number);
+        existing->held = false;
+        existing->signal_excess_db = st.signal_excess_db;
+      }
+      continue;
+    }
+    Tracker* t = trackers.for_contact(c.id, t_ns);
+    if (t == nullptr) continue;  // every tracker taken (counted by the table)
+    ++held;
+    t->held = true;
+    t->signal_excess_db = st.signal_excess_db;
+    Observation o;
+    o.t_ns = t_ns;
+    o.source = Source::kSonar;
+    o.contact = c.id;
+    o.own_north_m = own.pos_ned_m[0];
+    o.own_east_m = own.pos_ned_m[1];
+    o.bearing_sigma_rad = std::max(s_.bearing_sigma_min_rad, s_.bearing_sigma_rad * std::pow(10.0, -st.signal_excess_db / 20.0));
+    o.bearing_rad = wrap_2pi(std::atan2(de, dn) + o.bearing_sigma_rad * rng.normal());
+    trackers.append(*t, o);
+    ++bearings_;
+  }
+  detected_ = held;
+  return true;
+}
+
+bool Sonar::waterfall(const ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng,
+                      WaterfallRow& row) noexcept {
+  if (!s_.present || t_ns < next_row_ns_) return false;
+  next_row_ns_ = t_ns + interval_ns(s_.waterfall_interval_s);
+  const double floor_db = noise_db(own.speed_mps) - s_.directivity_index_db;
+  struct Src {
+    double bearing_rad, level_db;
+  };
+  std::array<Src, kWaterfallSources> src{};
+  size_t ns = 0;
+  const size_t n = contacts.size();
+  for (size_t i = 0; i < n && ns < kWaterfallSources; ++i) {
+    const Contact c = contacts.at(i);
+    const double dn = c.pos_ned_m[0] - own.pos_ned_m[0], de = c.pos_ned_m[1] - own.pos_ned_m[1];
+    if (std::hypot(dn, de) > s_.max_range_m) continue;
+    const SonarTerms st = terms(c, own);
+    const double rl = st.source_level_db - st.transmission_loss_db;
+    if (rl < floor_db - 20.0) continue;
+    src[ns++] = {std::atan2(de, dn), rl};
+  }
+  row.seq = ++rows_;
+  row.t_sample_ns = t_ns;
+  row.own_heading_deg = static_cast<float>(wrap_2pi(own.heading_rad) * 180.0 / kPi);
+  row.noise_db = static_cast<float>(floor_db);
+  const double sigma_beam = std::max(1e-3, s_.beamwidth_rad / 2.355);  // FWHM -> sigma
+  for (size_t b = 0; b < kWaterfallBins; ++b) {
+    const double centre = (static_cast<double>(b) + 0.5) * 2.0 * kPi / static_cast<double>(kWaterfallBins);
+    double p = std::pow(10.0, (floor_db + rng.normal()) / 10.0);
+    for (size_t k = 0; k < ns; ++k) {
+      const double d = wrap_pi(centre - src[k].bearing_rad) / sigma_beam;
+      if (std::fabs(d) < 6.0) p += std::pow(10.0, src[k].level_db / 10.0) * std::exp(-0.5 * d * d);
+    }
+    row.level_db[b] = static_cast<float>(10.0 * std::log10(p));
+  }
+  return true;
+}
+
+}  // namespace keel::kernel::sensors

@@ -1,0 +1,83 @@
+// Passive broadband sonar: detection by the passive sonar equation, bearings as trackers,
+// and a bearing-time history (waterfall rows). A plain library, stepped by
+// kernel/sensors/sensors.hpp.
+//
+//   SE = SL(type, speed) - TL(R) - (NL - DI) - DT                          (Urick, ch. 2)
+//   TL = 20 log10(R / 1 m) + alpha R           spherical spreading plus absorption
+//   NL = 10 log10(10^(NL_ambient(sea state)/10) + 10^(NL_self(own speed)/10))
+// Figures: config/sensors/sonar.toml, each with its source. A contact with SE >= 0 is
+// detected; each detected contact gives one bearing every bearing_interval_s, true bearing
+// plus N(0, sigma), sigma = max(sigma_min, sigma_threshold 10^(-SE/20)) (the error shrinks
+// with the signal amplitude). The first detection opens the contact's tracker.
+//
+// Waterfall: every waterfall_interval_s a row of kWaterfallBins levels (dB re 1 uPa) over
+// true bearing 0..360 deg: the noise seen by one beam (NL - DI) with 1 dB of fluctuation,
+// plus each contact's received level SL - TL through a Gaussian beam of beamwidth_rad.
+// Budget: one pass over the contact list per interval (log10 and atan2 per contact), plus
+// kWaterfallBins x (contacts within 20 dB of the noise, at most kWaterfallSources) per row.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "kernel/ownship.hpp"
+#include "kernel/sensors/contacts.hpp"
+#include "kernel/sensors/observation.hpp"
+#include "kernel/sensors/rng.hpp"
+#include "kernel/sensors/sensors_config.hpp"
+
+namespace keel::kernel::sensors {
+
+inline constexpr size_t kWaterfallBins = 180;  // 2 degree bins, true bearing
+inline constexpr size_t kWaterfallSources = 32;
+
+struct WaterfallRow {
+  uint64_t seq = 0;
+  int64_t t_sample_ns = 0;
+  float own_heading_deg = 0;
+  float noise_db = 0;  // NL - DI of this row
+  std::array<float, kWaterfallBins> level_db{};
+};
+
+// The sonar equation's terms for one contact.
+struct SonarTerms {
+  double source_level_db = 0, transmission_loss_db = 0, noise_db = 0, signal_excess_db = 0;
+};
+
+class Sonar {
+ public:
+  explicit Sonar(const SensorsConfig& cfg) noexcept : cfg_(cfg), s_(cfg.sonar) {}
+
+  [[nodiscard]] double transmission_loss_db(double range_m) const noexcept;
+  [[nodiscard]] double noise_db(double own_speed_mps) const noexcept;  // NL (ambient + self)
+  [[nodiscard]] double source_level_db(const ContactType& type, double speed_mps) const noexcept;
+  [[nodiscard]] SonarTerms terms(const Contact& c, const OwnShip& own) const noexcept;
+  // The range at which SE falls to 0 for a source level and own speed (bisection; tests, tables).
+  [[nodiscard]] double detection_range_m(double source_level_db, double own_speed_mps) const noexcept;
+
+  // One interval's bearings: appends an observation to each detected contact's tracker.
+  // Returns true when this tick was a bearing tick.
+  bool step(const ContactList& contacts, const OwnShip& own, int64_t t_ns, TrackerTable& trackers, Rng& rng) noexcept;
+  // A waterfall row when one is due at t_ns (true), into `row`.
+  bool waterfall(const ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng, WaterfallRow& row) noexcept;
+
+  [[nodiscard]] uint64_t bearings() const noexcept { return bearings_; }
+  [[nodiscard]] uint64_t detected() const noexcept { return detected_; }  // contacts held in the last interval
+  void hash_state(StateHasher& h) const noexcept {
+    h.i64(next_bearing_ns_);
+    h.i64(next_row_ns_);
+    h.u64(bearings_);
+    h.u64(detected_);
+    h.u64(rows_);
+  }
+
+ private:
+  const SensorsConfig& cfg_;
+  const SonarConfig& s_;
+  int64_t next_bearing_ns_ = 0;
+  int64_t next_row_ns_ = 0;
+  uint64_t bearings_ = 0, detected_ = 0, rows_ = 0;
+};
+
+}  // namespace keel::kernel::sensors
