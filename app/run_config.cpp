@@ -1,6 +1,7 @@
 #include "app/run_config.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace keel::app {
@@ -101,6 +102,14 @@ void read_scripted(config::Table& t, ScriptedOwnShipConfig& c) {
 
 }  // namespace
 
+void read_sea(config::Table& t, dynamics::SeaConfig& c) {
+  c.state = static_cast<int>(t.integer("state", 0, dynamics::kMaxSeaState, c.state));
+  c.seed = static_cast<uint64_t>(t.integer("seed", 0, INT64_MAX, static_cast<int64_t>(c.seed)));
+  c.wind_from_deg = t.number("wind_from_deg", 0.0, 360.0, c.wind_from_deg);
+  c.gamma = t.number("gamma", 1.0, 7.0, c.gamma);
+  t.finish();
+}
+
 RunConfig read_run_config(const std::string& text, const std::string& name,
                           config::FileBundle& files, config::Diagnostics& diag) {
   RunConfig rc;
@@ -128,6 +137,7 @@ RunConfig read_run_config(const std::string& text, const std::string& name,
     rc.world.origin_lon_deg = w->number("origin_lon_deg", -180.0, 180.0, rc.world.origin_lon_deg);
     w->finish();
   }
+  if (auto s = root.table("sea", false)) read_sea(*s, rc.sea);
   if (auto d = root.table("dis", false)) read_dis(*d, rc.dis);
   if (auto s = root.table("scripted_ownship", false)) read_scripted(*s, rc.scripted_ownship);
   {

@@ -8,6 +8,7 @@
 #include "app/vehicle_setup.hpp"
 #include "app/scripted_ownship.hpp"
 #include "config/toml_reader.hpp"
+#include "dynamics/waves.hpp"
 #include "hal/realtime.hpp"
 #include "kernel/crew/crew_config.hpp"
 #include "kernel/kernel.hpp"
@@ -25,10 +26,18 @@ struct WorldConfig {
   double origin_lon_deg = -75.0;
 };
 
+// [sea]: the sea surface (dynamics/waves.hpp), shared with keel-render:
+//   state = 0            # WMO sea state 0..9 (0: calm; Hs and Tp from the NATO table)
+//   seed = 1             # the realisation
+//   wind_from_deg = 0    # where wind and waves come from, degrees true
+//   gamma = 3.3          # JONSWAP peak enhancement, 1 = Pierson-Moskowitz
+void read_sea(config::Table& t, dynamics::SeaConfig& c);
+
 struct RunConfig {
   kernel::KernelConfig kernel;
   hal::RealtimeConfig realtime;
   WorldConfig world;
+  dynamics::SeaConfig sea;                 // [sea]
   net::dis::DisConfig dis;                 // [dis]
   ScriptedOwnShipConfig scripted_ownship;  // [scripted_ownship] (tests)
   kernel::crew::CrewConfig crew;  // [crew] + config/crew.toml + the key file

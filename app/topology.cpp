@@ -35,6 +35,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
 
   constexpr double kDeg = std::numbers::pi / 180.0;
   const dynamics::NedOrigin origin(cfg.world.origin_lat_deg * kDeg, cfg.world.origin_lon_deg * kDeg);
+  t->waves_ = dynamics::WaveField(cfg.sea);
 
   // Own ship: the scripted track when configured (tests), else the vehicle (dynamics).
   if (cfg.scripted_ownship.enabled) {
@@ -139,7 +140,8 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     const auto& rpm_info = kernel::info(kernel::Field::kRpm);
     t->controls_.set(kernel::Field::kRpm, std::clamp(cfg.vehicle.initial.rpm, rpm_info.min, rpm_info.max));
     t->vehicle_ = std::make_unique<kernel::Vehicle>(
-        cfg.vehicle.vehicle.params, cfg.vehicle.initial, origin, t->controls_, t->ownship_, t->kernel_->rejections());
+        cfg.vehicle.vehicle.params, cfg.vehicle.initial, origin, t->controls_, t->ownship_, t->kernel_->rejections(),
+        &t->waves_);
     t->kernel_->add_component(t->vehicle_.get());
   }
   t->kernel_->add_component(t->can_out_.get());

@@ -15,6 +15,7 @@
 #include "app/run_config.hpp"
 #include "config/scenario.hpp"
 #include "config/toml_reader.hpp"
+#include "dynamics/waves.hpp"
 #include "hal/realtime.hpp"
 #include "kernel/clock.hpp"
 #include "kernel/control_fields.hpp"
@@ -66,6 +67,8 @@ class Topology {
   // and own-ship (written by the vehicle, read by crew, DIS, DDS).
   kernel::ControlState& controls() noexcept { return controls_; }
   kernel::OwnShip& ownship() noexcept { return ownship_; }
+  // The sea surface ([sea]): the wave field the vehicle floats in (and sensors look through).
+  [[nodiscard]] const dynamics::WaveField& waves() const noexcept { return waves_; }
   // The crew arbiter (roles, authentication, master state, autohelm).
   kernel::crew::Arbiter& crew() noexcept { return *crew_; }
   net::dds::Bridge* dds() noexcept { return dds_.get(); }
@@ -98,6 +101,7 @@ class Topology {
   std::unique_ptr<kernel::ReplayVerifier> verifier_;
   kernel::ControlState controls_;
   kernel::OwnShip ownship_;
+  dynamics::WaveField waves_;  // calm unless [sea] state > 0
   std::unique_ptr<kernel::crew::Arbiter> crew_;
   std::unique_ptr<kernel::Vehicle> vehicle_;  // own ship: actuate + step, fills ownship_
   std::unique_ptr<CsvWriter> csv_;            // batch --out: emits after everything else

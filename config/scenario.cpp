@@ -35,6 +35,15 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
     }
     in->finish();
   }
+  if (auto sea = root.table("sea", false)) {
+    if (sea->has("state")) sc.sea.emplace_back("state", static_cast<double>(sea->integer("state", 0, 9)));
+    if (sea->has("seed")) {
+      sc.sea.emplace_back("seed", static_cast<double>(sea->integer("seed", 0, int64_t{1} << 53)));
+    }
+    if (sea->has("wind_from_deg")) sc.sea.emplace_back("wind_from_deg", sea->number("wind_from_deg", 0.0, 360.0));
+    if (sea->has("gamma")) sc.sea.emplace_back("gamma", sea->number("gamma", 1.0, 7.0));
+    sea->finish();
+  }
   for (auto& o : root.tables("orders")) {
     ScenarioOrder ord;
     ord.line = o.line();

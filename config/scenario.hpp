@@ -8,6 +8,8 @@
 //   [initial]                              # optional, the keys of [vehicle.initial]:
 //   depth_m, heading_deg, speed_mps, rpm, mbt_fwd_level, mbt_aft_level, north_m, east_m,
 //   roll_deg, pitch_deg
+//   [sea]                                  # optional, the keys of the run configuration's [sea]:
+//   state = 4, seed = 7, wind_from_deg = 270, gamma = 3.3
 //   [[orders]]                             # any number, in any order of t_s
 //   t_s = 30
 //   rudder_deg = 20                        # control fields by name (kernel/control_fields.hpp):
@@ -47,6 +49,7 @@ struct Scenario {
   double rate_hz = 10;
   double output_interval_s = 0;  // 0: every tick
   std::vector<std::pair<std::string, double>> initial;  // [vehicle.initial] key, value
+  std::vector<std::pair<std::string, double>> sea;      // [sea] key, value (state, seed integers)
   std::vector<ScenarioOrder> orders;                    // sorted by t_s (stable)
   kernel::crew::ScenarioCrew crew;                      // [[claims]], [[faults]] (crew's)
 };

@@ -149,13 +149,14 @@ Hydrostatics Model::hydrostatics(double depth_m, const Mat3& r) const noexcept {
   // Fast path: the shallowest point of the bounding cylinder is under water.
   const double shallowest =
       depth_m + std::min(r20 * x_min_, r20 * x_max_) - r_max_ * std::sqrt(r21 * r21 + r22 * r22);
-  if (shallowest >= 0.0) return hs;
+  if (shallowest - eta_bound_ >= 0.0) return hs;
 
   double vol = 0, mx = 0, my = 0, mz = 0;
   for (size_t i = 0; i < n_st_; ++i) {
     const double area_full = st_area_[i];
     if (area_full <= 0.0 || st_w_[i] <= 0.0) continue;
-    const double d0 = depth_m + r20 * st_x_[i];  // depth of the section centre
+    // Depth of the section centre below the local surface (eta up: the surface is z = -eta).
+    const double d0 = depth_m + r20 * st_x_[i] + st_eta_[i];
     const double a = r21 * st_hb_[i];             // depth = d0 + a Y + c Z on the unit disc
     const double c = r22 * st_hh_[i];
     const double n = std::sqrt(a * a + c * c);
@@ -190,12 +191,41 @@ Hydrostatics Model::hydrostatics(double depth_m, const Mat3& r) const noexcept {
   return hs;
 }
 
+void Model::set_waves(const WaveField* waves) noexcept {
+  waves_ = waves != nullptr && !waves->calm() ? waves : nullptr;
+  st_eta_.fill(0.0);
+  st_eta_t_.fill(0.0);
+  eta_bound_ = 0.0;
+}
+
+void Model::sample_surface(const State& s, double t_s) noexcept {
+  if (waves_ == nullptr) return;
+  const Mat3 r = s.q_ned_body.normalized().toRotationMatrix();
+  const double r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
+  const double shallowest = s.pos_ned_m.z() + std::min(r20 * x_min_, r20 * x_max_) -
+                            r_max_ * std::sqrt(r21 * r21 + r22 * r22);
+  if (shallowest - waves_->max_height_m() >= 5.0) {
+    st_eta_.fill(0.0);
+    st_eta_t_.fill(0.0);
+    eta_bound_ = 0.0;
+    return;
+  }
+  for (size_t i = 0; i < n_st_; ++i) {
+    const double n = s.pos_ned_m.x() + r(0, 0) * st_x_[i];
+    const double e = s.pos_ned_m.y() + r(1, 0) * st_x_[i];
+    const WaveSample w = waves_->sample(n, e, t_s);
+    st_eta_[i] = w.height_m;
+    st_eta_t_[i] = w.dheight_dt_mps;
+  }
+  eta_bound_ = waves_->max_height_m();
+}
+
 double Model::freeboard_m(const State& s) const noexcept {
   const Mat3 r = s.q_ned_body.normalized().toRotationMatrix();
   const double r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
   double best = -1e300;
   for (size_t i = 0; i < n_st_; ++i) {
-    const double d0 = s.pos_ned_m.z() + r20 * st_x_[i];
+    const double d0 = s.pos_ned_m.z() + r20 * st_x_[i] + st_eta_[i];
     const double a = r21 * st_hb_[i], c = r22 * st_hh_[i];
     best = std::max(best, std::sqrt(a * a + c * c) - d0);
   }
@@ -208,11 +238,11 @@ Vec6 Model::surface_damping(const Vec6& nu, const Mat3& r, double depth_m) const
   const double r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
   const double shallowest =
       depth_m + std::min(r20 * x_min_, r20 * x_max_) - r_max_ * std::sqrt(r21 * r21 + r22 * r22);
-  if (shallowest >= 0.0) return f;  // fully submerged: no free surface to radiate waves
+  if (shallowest - eta_bound_ >= 0.0) return f;  // fully submerged: no free surface to radiate waves
   std::array<double, kMaxStations> k{};
   double k_sum = 0.0;
   for (size_t i = 0; i < n_st_; ++i) {
-    const double d0 = depth_m + r20 * st_x_[i];
+    const double d0 = depth_m + r20 * st_x_[i] + st_eta_[i];
     const double a = r21 * st_hb_[i], c = r22 * st_hh_[i];
     const double n = std::sqrt(a * a + c * c);
     if (n <= 1e-12 * (st_hh_[i] + st_hb_[i])) continue;
@@ -231,7 +261,8 @@ Vec6 Model::surface_damping(const Vec6& nu, const Mat3& r, double depth_m) const
   for (size_t i = 0; i < n_st_; ++i) {
     if (k[i] <= 0.0) continue;
     const Vec3 ri(st_x_[i], 0.0, 0.0);
-    const double zdot = down.dot(v1 + w1.cross(ri));  // NED vertical velocity of the section centre
+    // NED vertical velocity of the section centre relative to the surface (which moves at -eta_t).
+    const double zdot = down.dot(v1 + w1.cross(ri)) + st_eta_t_[i];
     const Vec3 fb = (-2.0 * p_.surface_damping_ratio * k[i] / omega_n * zdot) * down;
     f.head<3>() += fb;
     f.tail<3>() += ri.cross(fb);

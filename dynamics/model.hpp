@@ -20,6 +20,7 @@
 #include <Eigen/Dense>
 
 #include "dynamics/params.hpp"
+#include "dynamics/waves.hpp"
 
 namespace keel::dynamics {
 
@@ -82,8 +83,21 @@ class Model {
   [[nodiscard]] double hull_volume_m3() const noexcept { return v_full_; }
   [[nodiscard]] uint64_t mass_rebuilds() const noexcept { return rebuilds_; }
 
+  // The sea surface (dynamics/waves.hpp): nullptr or a calm field is the flat sea z = 0,
+  // and every result is then exactly as without waves. `waves` must outlive the model.
+  void set_waves(const WaveField* waves) noexcept;
+  // Samples the surface elevation and its vertical velocity over every station at the
+  // station's horizontal position for state `s` and simulated time `t_s`; hydrostatics,
+  // surface damping and freeboard use these until the next call (a tick holds the sea it
+  // sampled at mid-tick through its RK4 sub-steps). A boat whose hull is deeper than the
+  // highest possible crest (plus 5 m) skips the evaluation and sees a flat sea.
+  void sample_surface(const State& s, double t_s) noexcept;
+  [[nodiscard]] double surface_height_m(size_t station) const noexcept { return st_eta_[station]; }
+
   // Buoyancy and its centre for the body origin at `depth_m` and attitude `r_ned_body`,
-  // from the submerged part of every station section (trapezoidal strip integral).
+  // from the submerged part of every station section (trapezoidal strip integral), under
+  // the surface last sampled by sample_surface (each station's waterline at its local
+  // wave height; flat when there are no waves).
   [[nodiscard]] Hydrostatics hydrostatics(double depth_m, const Mat3& r_ned_body) const noexcept;
   // Height of the highest hull point above the water (< 0: the whole hull is submerged).
   [[nodiscard]] double freeboard_m(const State& s) const noexcept;
@@ -142,6 +156,10 @@ class Model {
   Mat3 inertia_ = Mat3::Zero();
   Mat6 m_ = Mat6::Zero(), m_inv_ = Mat6::Zero();
   uint64_t rebuilds_ = 0;
+  // Sea surface over each station (up, m) and its rate (m/s); zero for a flat sea.
+  const WaveField* waves_ = nullptr;
+  std::array<double, kMaxStations> st_eta_{}, st_eta_t_{};
+  double eta_bound_ = 0;  // max |eta| the fast paths must allow for (0: flat)
 };
 
 }  // namespace keel::dynamics

@@ -13,7 +13,7 @@ constexpr double kKnot = 1852.0 / 3600.0;
 
 Vehicle::Vehicle(const dynamics::VehicleParams& params, const VehicleInitial& init,
                  const dynamics::NedOrigin& origin, const ControlState& controls, OwnShip& own,
-                 Rejections& rejections)
+                 Rejections& rejections, const dynamics::WaveField* waves)
     : model_(params),
       origin_(origin),
       controls_(controls),
@@ -29,6 +29,8 @@ Vehicle::Vehicle(const dynamics::VehicleParams& params, const VehicleInitial& in
   state_.mbt_fwd_level = std::clamp(init.mbt_fwd_level, 0.0, 1.0);
   state_.mbt_aft_level = std::clamp(init.mbt_aft_level, 0.0, 1.0);
   model_.set_tank_levels(state_.mbt_fwd_level, state_.mbt_aft_level);
+  model_.set_waves(waves);
+  model_.sample_surface(state_, 0.0);
   ordered_rpm_ = state_.rpm;
   last_eot_ = controls.get(Field::kEot);
   last_rpm_field_ = controls.get(Field::kRpm);
@@ -65,6 +67,8 @@ void Vehicle::actuate(const TickContext& ctx) noexcept {
 void Vehicle::step(const TickContext& ctx) noexcept {
   if (!fault_) {
     (void)model_.update_tanks(state_, orders_, ctx.dt_s);
+    // The sea this tick: sampled at mid-tick over the stations (no-op when calm).
+    model_.sample_surface(state_, static_cast<double>(ctx.sim_time_ns) * 1e-9 + 0.5 * ctx.dt_s);
     if (model_.advance(state_, ctx.dt_s) != dynamics::StepStatus::kOk) {
       fault_ = true;
       ++fault_events_;

@@ -13,6 +13,10 @@
 //    attitude, body and NED velocities, NED acceleration, rates, actuator positions, tank
 //    levels, buoyancy and weight, surfaced and fault flags.
 //  - Status figures: depth (m), heading (deg), speed (kn).
+// Sea: with a wave field (dynamics/waves.hpp, [sea] in the run configuration) the hull's
+// buoyancy, its centre and the free-surface damping are taken against the local wave
+// surface over every station, sampled once per tick at mid-tick: a surfaced or broaching
+// boat heaves and pitches in the waves. Calm (sea state 0, or no field): exactly as before.
 // Requirements: actuators move toward their orders at their rates and never beyond their
 // limits; tanks flood and blow; a non-finite or runaway model state is caught: the vehicle
 // enters the fault state (held, OwnShip.fault), the alarm is raised once
@@ -44,7 +48,7 @@ class Vehicle final : public Component {
   // Configure phase. `controls` is read every tick, `own` written every tick.
   Vehicle(const dynamics::VehicleParams& params, const VehicleInitial& initial,
           const dynamics::NedOrigin& origin, const ControlState& controls, OwnShip& own,
-          Rejections& rejections);
+          Rejections& rejections, const dynamics::WaveField* waves = nullptr);
 
   [[nodiscard]] std::string_view name() const noexcept override { return "vehicle"; }
   void actuate(const TickContext& ctx) noexcept override;

@@ -1,6 +1,7 @@
 // keel: the command-line front end. Subcommands run, batch, replay, check-config.
 // Exit codes: 0 ok, 2 usage, 3 bad configuration, 4 runtime fault (README.md).
 // The last line on stdout of run, batch and replay is one JSON summary object.
+#include <cmath>
 #include <csignal>
 #include <unistd.h>
 #include <cstdio>
@@ -43,6 +44,9 @@ struct CommonRun {
   std::string can_bus;     // --can SPEC
   std::string can_log;     // --can-log FILE
   std::string can_replay;  // --can-replay FILE
+  int sea_state = -1;      // --sea-state N: [sea] state
+  int64_t sea_seed = -1;   // --sea-seed N: [sea] seed
+  double wind_from_deg = -1;  // --wind-from DEG: [sea] wind_from_deg
 };
 
 // A TOML basic string for `s`.
@@ -85,6 +89,15 @@ std::optional<std::string> effective_config(const CommonRun& o, keel::config::Di
   if (o.dds >= 0) over += std::string("dds.enabled = ") + (o.dds ? "true" : "false") + "\n";
   if (!o.vehicle_path.empty()) over += "vehicle.file = " + toml_string(o.vehicle_path) + "\n";
   over += extra_over;
+  if (o.sea_state >= 0) over += "sea.state = " + std::to_string(o.sea_state) + "\n";
+  if (o.sea_seed >= 0) over += "sea.seed = " + std::to_string(o.sea_seed) + "\n";
+  if (o.wind_from_deg >= 0) {
+    char num[64];
+    std::snprintf(num, sizeof num, "%.17g", o.wind_from_deg);
+    std::string n(num);
+    if (n.find_first_of(".en") == std::string::npos) n += ".0";
+    over += "sea.wind_from_deg = " + n + "\n";
+  }
   if (!o.can_bus.empty()) over += "can.bus = " + toml_string(o.can_bus) + "\n";
   if (!o.can_log.empty()) over += "can.log = " + toml_string(o.can_log) + "\n";
   if (!o.can_replay.empty()) over += "can.replay = " + toml_string(o.can_replay) + "\n";
@@ -162,6 +175,41 @@ int finish(keel::app::Topology& topo, ExitCode rc_ok) {
   return code(rc);
 }
 
+// keel sea: the [sea] of the effective configuration, and the height at given points (the
+// hex-float bits too, so another process, keel-render, can be compared to the last bit).
+int cmd_sea(const CommonRun& o, const std::vector<std::string>& at) {
+  keel::config::Diagnostics diag;
+  keel::config::FileBundle files;
+  auto text = effective_config(o, diag);
+  keel::app::RunConfig cfg;
+  if (text) cfg = keel::app::read_run_config(*text, o.config_path.empty() ? "embedded default" : o.config_path, files, diag);
+  if (!diag.ok()) {
+    std::cerr << diag.text() << '\n';
+    return code(ExitCode::kBadConfiguration);
+  }
+  const keel::dynamics::WaveField w(cfg.sea);
+  const auto& row = keel::dynamics::sea_state_row(cfg.sea.state);
+  std::printf("{\"state\":%d,\"hs_m\":%.17g,\"tp_s\":%.17g,\"seed\":%llu,\"wind_from_deg\":%.17g,\"gamma\":%.17g,"
+              "\"components\":%zu,\"max_height_m\":%.17g,\"source\":\"%s\",\"heights\":[",
+              cfg.sea.state, row.hs_m, row.tp_s, static_cast<unsigned long long>(cfg.sea.seed), cfg.sea.wind_from_deg,
+              cfg.sea.gamma, w.size(), w.max_height_m(), row.source);
+  for (size_t i = 0; i < at.size(); ++i) {
+    double n = 0, e = 0, t = 0;
+    char tail = 0;
+    if (std::sscanf(at[i].c_str(), "%lf,%lf,%lf%c", &n, &e, &t, &tail) != 3 || !std::isfinite(n) ||
+        !std::isfinite(e) || !std::isfinite(t)) {
+      std::printf("]}\n");
+      std::cerr << "keel sea: --at wants NORTH_M,EAST_M,T_S (three numbers)\n";
+      return code(ExitCode::kUsage);
+    }
+    const double h = w.height_m(n, e, t);
+    std::printf("%s{\"north_m\":%.17g,\"east_m\":%.17g,\"t_s\":%.17g,\"height_m\":%.17g,\"hex\":\"%a\"}",
+                i ? "," : "", n, e, t, h, h);
+  }
+  std::printf("]}\n");
+  return 0;
+}
+
 int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   CommonRun o = o_in;
   keel::config::Diagnostics diag;
@@ -190,6 +238,17 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
       std::string n(num);
       if (n.find_first_of(".en") == std::string::npos) n += ".0";
       scenario_over += "vehicle.initial." + k + " = " + n + "\n";
+    }
+    for (const auto& [k, v] : scenario->sea) {
+      char num[64];
+      if (k == "state" || k == "seed") {
+        std::snprintf(num, sizeof num, "%lld", static_cast<long long>(v));
+      } else {
+        std::snprintf(num, sizeof num, "%.17g", v);
+      }
+      std::string n(num);
+      if (k != "state" && k != "seed" && n.find_first_of(".en") == std::string::npos) n += ".0";
+      scenario_over += "sea." + k + " = " + n + "\n";
     }
   }
   auto text = effective_config(o, diag, scenario_over);
@@ -386,6 +445,10 @@ int main(int argc, char** argv) {
     sub->add_flag("--crew-bench-mode", o.crew_bench_mode,
                   "Crew inputs are NOT authenticated (bench wiring only; shown in the master state)");
     sub->add_option("--crew-keys", o.crew_keys, "Crew key file (overrides crew.toml's keys)");
+    sub->add_option("--sea-state", o.sea_state, "WMO sea state 0..9 (overrides [sea] state)")->check(CLI::Range(0, 9));
+    sub->add_option("--sea-seed", o.sea_seed, "Wave realisation seed (overrides [sea] seed)")->check(CLI::NonNegativeNumber);
+    sub->add_option("--wind-from", o.wind_from_deg, "Wind and waves from, degrees true (overrides [sea] wind_from_deg)")
+        ->check(CLI::Range(0.0, 360.0));
     sub->add_option("--vehicle", o.vehicle_path, "Vehicle file (overrides [vehicle] file; default config/vehicles/ssn.toml)");
     sub->add_option("--can-replay", o.can_replay, "Play this candump log in as console CAN frames ([can] replay)")
         ->check(CLI::ExistingFile);
@@ -431,6 +494,16 @@ int main(int argc, char** argv) {
   import->add_option("--label", import_label, "Origin quoted in every source (default: the file name)");
   import->add_option("--branch", import_branch, "Which branch of the inverted '#ifndef SI' guard: british (the #else branch) or si")
       ->check(CLI::IsMember({"british", "si"}));
+  CommonRun sea_opts;
+  std::vector<std::string> sea_at;
+  auto* sea = app.add_subcommand("sea", "The sea surface of a run configuration: sea state row and wave heights");
+  sea->add_option("--config", sea_opts.config_path, "Run configuration ([sea]; default: the embedded one)")
+      ->check(CLI::ExistingFile);
+  sea->add_option("--sea-state", sea_opts.sea_state, "WMO sea state 0..9 (overrides [sea] state)")->check(CLI::Range(0, 9));
+  sea->add_option("--sea-seed", sea_opts.sea_seed, "Wave realisation seed (overrides [sea] seed)")->check(CLI::NonNegativeNumber);
+  sea->add_option("--wind-from", sea_opts.wind_from_deg, "Wind and waves from, degrees true")->check(CLI::Range(0.0, 360.0));
+  sea->add_option("--at", sea_at, "NORTH_M,EAST_M,T_S: print the surface height there (repeat)");
+
   std::string keygen_path;
   std::vector<std::string> keygen_stations;
   bool keygen_force = false;
@@ -463,6 +536,7 @@ int main(int argc, char** argv) {
   if (*replay) return cmd_replay(replay_path, replay_quiet);
   if (*check) return cmd_check_config(check_paths);
   if (*import) return cmd_import_uuvmodel(import_path, import_out, import_name, import_label, import_branch);
+  if (*sea) return cmd_sea(sea_opts, sea_at);
   if (*keygen) return cmd_keygen(keygen_path, keygen_stations, keygen_force);
   return code(ExitCode::kUsage);
 }
