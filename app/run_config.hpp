@@ -45,7 +45,7 @@ struct RunConfig {
   net::dds::DdsConfig dds;
   VehicleSetup vehicle;           // [vehicle]: the vehicle file and initial state
   panels_can::CanConfig can;     // [can]: console bus, candump log/replay
-  SensorsSetup sensors;          // [sensors]: sonar file, sea state, visibility (+ the vehicle's [periscope])
+  SensorsSetup sensors;          // [sensors]: sonar file, visibility, seed (+ the vehicle's [periscope])
   std::string effective_text;  // the merged TOML this config was read from
 };
 

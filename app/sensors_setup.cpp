@@ -13,7 +13,6 @@ void read_sensors_section(config::Table& root, config::FileBundle& files, config
   if (auto s = root.table("sensors", false)) {
     out.enabled = s->boolean("enabled", out.enabled);
     out.file = s->string("file", out.file);
-    env.sea_state = static_cast<int>(s->integer("sea_state", 0, kernel::sensors::kMaxSeaState, env.sea_state));
     env.visibility_m = s->number("visibility_km", 0.0, 500.0, env.visibility_m / 1000.0) * 1000.0;
     env.seed = static_cast<uint64_t>(s->integer("seed", 0, INT64_MAX, static_cast<int64_t>(env.seed)));
     tma.solve_interval_s = s->number("tma_solve_interval_s", 0.1, 600.0, tma.solve_interval_s);

@@ -1,15 +1,15 @@
 // The [sensors] section of the run configuration: the sensors file and the environment.
 //
 //   [sensors]
-//   file = "config/sensors/sonar.toml"  # sonar, wave heights, contact types (compiled in)
-//   sea_state = 3                       # WMO sea state code 0..9
+//   file = "config/sensors/sonar.toml"  # sonar figures, contact types (compiled in)
 //   visibility_km = 20                  # meteorological visibility for the periscope
 //   seed = 1                            # observation errors (deterministic)
 //   tma_solve_interval_s = 5            # target motion analysis
 //   tma_min_observations = 30
 //   tma_min_span_s = 120
 //
-// The periscope comes from the vehicle file's [periscope] (config/sensors_loader.hpp).
+// The periscope comes from the vehicle file's [periscope] (config/sensors_loader.hpp); the
+// sea (its state for the ambient noise, the waves over the head) from [sea].
 // Read at configure; the file goes through the FileBundle so a replay needs none.
 #pragma once
 

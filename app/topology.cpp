@@ -168,7 +168,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   if (cfg.sensors.enabled) {
     if (t->dis_ != nullptr) t->contacts_ = std::make_unique<net::dis::DisContacts>(t->dis_->remote_entities(), origin);
     auto s = std::make_unique<kernel::sensors::SensorsComponent>(cfg.sensors.config, t->controls_, t->ownship_,
-                                                                 t->contacts_.get(), t->kernel_->rejections());
+                                                                 t->contacts_.get(), t->waves_, t->kernel_->rejections());
     t->sensors_ = s.get();
     t->crew_->set_sensor_readout(&s->readout());
     t->components_.push_back(std::move(s));

@@ -120,14 +120,6 @@ bool load_sensors_file(const std::string& text, const std::string& file, Diagnos
     }
     s->finish();
   }
-  if (auto e = root.table("environment")) {
-    auto wh = e->quantities("wave_height", D::kLength, kernel::sensors::kMaxSeaState + 1,
-                            kernel::sensors::kMaxSeaState + 1, 0.0, 30.0, true);
-    for (size_t i = 0; i < wh.size() && i < out.environment.wave_height_m.size(); ++i) {
-      out.environment.wave_height_m[i] = wh[i];
-    }
-    e->finish();
-  }
   out.type_count = 0;
   for (auto& c : root.tables("contact_types")) {
     if (out.type_count >= kernel::sensors::kMaxContactTypes) {

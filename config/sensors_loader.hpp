@@ -6,7 +6,7 @@
 //    max_speed_raised, bearing_sigma_1x, stadimeter_sigma_1x; each a {value, unit, source}
 //    quantity. Checked: the head clears the sea at periscope depth; the high power's field
 //    is narrower than the low power's.
-//  - The sensors file (config/sensors/sonar.toml): [sonar], [environment], [[contact_types]]
+//  - The sensors file (config/sensors/sonar.toml): [sonar], [[contact_types]]
 //    (see the file). Every problem is "file:line: key: what is wrong, what is allowed".
 #pragma once
 
@@ -19,8 +19,8 @@ namespace keel::config {
 
 void read_periscope(Table t, double hull_height_m, kernel::sensors::PeriscopeConfig& out);
 
-// Reads a sensors file held in memory (`file` names it in messages) into `out` (its sonar,
-// environment wave heights and contact types). False when it has errors (in `diag`).
+// Reads a sensors file held in memory (`file` names it in messages) into `out` (its sonar
+// and contact types). False when it has errors (in `diag`).
 bool load_sensors_file(const std::string& text, const std::string& file, Diagnostics& diag,
                        kernel::sensors::SensorsConfig& out);
 

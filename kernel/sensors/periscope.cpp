@@ -51,12 +51,8 @@ const ContactTypeInfo* find_type(const SensorsConfig& cfg, const ContactType& t)
   return best;
 }
 
-double Periscope::crest_m() const noexcept {
-  const int ss = std::clamp(cfg_.environment.sea_state, 0, kMaxSeaState);
-  return 0.5 * cfg_.environment.wave_height_m[static_cast<size_t>(ss)];
-}
-
-void Periscope::step(const ControlState& controls, const OwnShip& own, double dt_s) noexcept {
+void Periscope::step(const ControlState& controls, const OwnShip& own, double dt_s, double t_s) noexcept {
+  t_s_ = t_s;
   const bool order_raise = controls.get(Field::kPeriscope) != 0;
   const double rate = p_.travel_time_s > 0 ? dt_s / p_.travel_time_s : 1.0;
   if (order_raise) {
@@ -70,10 +66,11 @@ void Periscope::step(const ControlState& controls, const OwnShip& own, double dt
   azimuth_rel_rad_ = wrap_2pi(controls.get(Field::kPeriscopeAzimuthDeg) * kDeg);
   azimuth_true_rad_ = wrap_2pi(own.heading_rad + azimuth_rel_rad_);
   elevation_rad_ = controls.get(Field::kPeriscopeElevationDeg) * kDeg;
-  head_above_sea_m_ = position_ * p_.head_height_m - (own.pos_ned_m[2] + p_.keel_below_axis_m);
+  const double eta = waves_.calm() ? 0.0 : waves_.height_m(own.pos_ned_m[0], own.pos_ned_m[1], t_s);
+  head_above_sea_m_ = position_ * p_.head_height_m - (own.pos_ned_m[2] + p_.keel_below_axis_m) - eta;
   alarms_ = 0;
   if (position_ > 0 && own.speed_mps > p_.max_speed_raised_mps) alarms_ |= kAlarmMastTooFast;
-  if (mast_ == Mast::kRaised && head_above_sea_m_ <= crest_m()) alarms_ |= kAlarmHeadUnder;
+  if (mast_ == Mast::kRaised && head_above_sea_m_ <= 0) alarms_ |= kAlarmHeadUnder;
 }
 
 double Periscope::masthead_of(const Contact& c) const noexcept {
@@ -87,8 +84,9 @@ Look Periscope::look(const Contact& c, const OwnShip& own) const noexcept {
   const double de = c.pos_ned_m[1] - own.pos_ned_m[1];
   l.range_m = std::hypot(dn, de);
   l.bearing_rad = wrap_2pi(std::atan2(de, dn));
-  // The contact's masthead above the mean sea (its altitude is -down).
-  l.masthead_m = masthead_of(c) - c.pos_ned_m[2];
+  // The contact's masthead above the sea surface there (its altitude is -down).
+  const double eta = waves_.calm() ? 0.0 : waves_.height_m(c.pos_ned_m[0], c.pos_ned_m[1], t_s_);
+  l.masthead_m = masthead_of(c) - c.pos_ned_m[2] - eta;
   const double h1 = head_above_sea_m_;
   // Elevation of the masthead seen from the head, with the dip of the earth's curvature
   // (R / 2 Re, effective radius 4/3 of the earth's for refraction).
@@ -100,13 +98,13 @@ Look Periscope::look(const Contact& c, const OwnShip& own) const noexcept {
   l.offset_rad = std::hypot(d_az, d_el);
   if (mast_ != Mast::kRaised) {
     l.sight = Sight::kMastNotRaised;
-  } else if (h1 <= crest_m()) {
+  } else if (h1 <= 0) {
     l.sight = Sight::kHeadUnder;
   } else if (l.offset_rad > 0.5 * fov_rad()) {
     l.sight = Sight::kOutsideFov;
-  } else if (l.masthead_m <= crest_m()) {
+  } else if (l.masthead_m <= 0) {
     l.sight = Sight::kHiddenBySea;
-  } else if (l.range_m > optical_horizon_m(h1 - crest_m(), l.masthead_m - crest_m())) {
+  } else if (l.range_m > optical_horizon_m(h1, l.masthead_m)) {
     l.sight = Sight::kBeyondHorizon;
   } else if (l.range_m > cfg_.environment.visibility_m) {
     l.sight = Sight::kBeyondVisibility;
@@ -123,7 +121,7 @@ MarkResult Periscope::mark(const ContactList& contacts, const OwnShip& own, doub
     res.sight = Sight::kMastNotRaised;
     return res;
   }
-  if (head_above_sea_m_ <= crest_m()) {
+  if (head_above_sea_m_ <= 0) {
     res.sight = Sight::kHeadUnder;
     return res;
   }
@@ -164,7 +162,8 @@ MarkResult Periscope::mark(const ContactList& contacts, const OwnShip& own, doub
   o.bearing_sigma_rad = p_.bearing_sigma_1x_rad / power;
   o.bearing_rad = wrap_2pi(best.bearing_rad + o.bearing_sigma_rad * rng.normal());
   // Stadimeter: the subtended angle of the masthead (waterline to masthead), read with error.
-  const double h_true = best.masthead_m;
+  const double h_true = masthead_of(best_c) - best_c.pos_ned_m[2];
+  // The OOD's height, else the type table's (waterline to masthead: the waves move both).
   const double h_set = stadimeter_height_m > 0 ? stadimeter_height_m : masthead_of(best_c) - best_c.pos_ned_m[2];
   const double alpha = std::atan2(h_true, best.range_m);
   const double sigma_alpha = p_.stadimeter_sigma_1x_rad / power;

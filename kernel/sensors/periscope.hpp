@@ -3,8 +3,10 @@
 //
 // Mast: the mast moves toward the ordered position (`periscope` raise/lower) at
 // 1 / travel_time_s of its travel per second of simulated time; the head sees only when the
-// mast is fully raised. Head height above the mean sea = head_height_m - (own depth +
-// keel_below_axis_m). Raised (or moving) faster than max_speed_raised: the too-fast alarm.
+// mast is fully raised. Head height above the sea = head_height_m - (own depth +
+// keel_below_axis_m) - eta, eta the wave elevation at the own ship now (dynamics/waves.hpp:
+// a head washed under by a wave sees nothing). Raised (or moving) faster than
+// max_speed_raised: the too-fast alarm.
 //
 // Optics: `periscope_azimuth_deg` is relative to the bow (true = heading + relative),
 // `periscope_elevation_deg` above the horizontal, `periscope_zoom` low (1.5x) or high (6x)
@@ -12,14 +14,15 @@
 //
 // A contact is visible when (in this order of refusal reasons):
 //   the mast is fully raised                                    (periscope.mast_not_raised)
-//   the head is above the sea: head height > wave crest (Hs/2)  (periscope.head_under)
+//   the head is above the local sea surface                     (periscope.head_under)
 //   it is inside the field of view (angular distance of the
 //     contact's masthead from the crosshair <= fov / 2)         (periscope.outside_fov)
-//   its masthead stands above the crests (submerged or small
-//     contacts in a high sea are hidden)                        (periscope.hidden_by_sea)
+//   its masthead stands above the sea surface at the contact
+//     (submerged contacts; small ones in a high sea)            (periscope.hidden_by_sea)
 //   range <= optical horizon 3.57 (sqrt h1 + sqrt h2) km, h1 the head, h2 the masthead
 //     height above the sea in metres (Bowditch, American Practical Navigator, table 12:
-//     distance of the horizon 1.17 sqrt(h ft) nmi)               (periscope.beyond_horizon)
+//     distance of the horizon 1.17 sqrt(h ft) nmi); both heights above the local surface
+//                                                               (periscope.beyond_horizon)
 //   range <= the configured visibility                          (periscope.beyond_visibility)
 //
 // Mark (the `periscope_mark` event): of the visible contacts inside the field of view, the
@@ -34,6 +37,7 @@
 
 #include <cstdint>
 
+#include "dynamics/waves.hpp"
 #include "kernel/control_fields.hpp"
 #include "kernel/ownship.hpp"
 #include "kernel/sensors/contacts.hpp"
@@ -88,10 +92,11 @@ struct MarkResult {
 
 class Periscope {
  public:
-  Periscope(const SensorsConfig& cfg) noexcept : cfg_(cfg), p_(cfg.periscope) {}
+  Periscope(const SensorsConfig& cfg, const dynamics::WaveField& waves) noexcept
+      : cfg_(cfg), p_(cfg.periscope), waves_(waves) {}
 
-  // Moves the mast and optics toward the controls (dt of simulated time).
-  void step(const ControlState& controls, const OwnShip& own, double dt_s) noexcept;
+  // Moves the mast and optics toward the controls (dt of simulated time; t_s now).
+  void step(const ControlState& controls, const OwnShip& own, double dt_s, double t_s) noexcept;
 
   [[nodiscard]] Look look(const Contact& c, const OwnShip& own) const noexcept;
   // A mark now: the nearest visible contact to the crosshair.
@@ -110,7 +115,6 @@ class Periscope {
   [[nodiscard]] double azimuth_true_rad() const noexcept { return azimuth_true_rad_; }
   [[nodiscard]] double elevation_rad() const noexcept { return elevation_rad_; }
   [[nodiscard]] double head_above_sea_m() const noexcept { return head_above_sea_m_; }
-  [[nodiscard]] double crest_m() const noexcept;
   [[nodiscard]] uint32_t alarms() const noexcept { return alarms_; }
   void hash_state(StateHasher& h) const noexcept;
 
@@ -119,6 +123,8 @@ class Periscope {
 
   const SensorsConfig& cfg_;
   const PeriscopeConfig& p_;
+  const dynamics::WaveField& waves_;
+  double t_s_ = 0;
   Mast mast_ = Mast::kLowered;
   double position_ = 0;  // 0 lowered .. 1 raised
   bool zoom_high_ = false;

@@ -12,14 +12,15 @@ int64_t to_ns(double s) noexcept { return static_cast<int64_t>(std::llround(s * 
 }  // namespace
 
 SensorsComponent::SensorsComponent(const SensorsConfig& cfg, const ControlState& controls, const OwnShip& own,
-                                   const ContactList* contacts, Rejections& rejections)
+                                   const ContactList* contacts, const dynamics::WaveField& waves,
+                                   Rejections& rejections)
     : cfg_(cfg),
       controls_(controls),
       own_(own),
       contacts_(contacts),
       rej_(rejections),
-      periscope_(cfg_),
-      sonar_(cfg_),
+      periscope_(cfg_, waves),
+      sonar_(cfg_, waves.config().state),
       trackers_(std::make_unique<TrackerTable>()),
       rng_(cfg.environment.seed) {
   for (size_t i = 1; i < kSightCount; ++i) sight_reason_[i] = rej_.reason(kSightReasons[i]);
@@ -70,7 +71,7 @@ uint8_t SensorsComponent::shown_tracker() const noexcept {
 
 void SensorsComponent::step(const TickContext& ctx) noexcept {
   const int64_t t_ns = own_.t_sample_ns != 0 ? own_.t_sample_ns : ctx.sim_time_ns + ctx.dt_ns;
-  periscope_.step(controls_, own_, ctx.dt_s);
+  periscope_.step(controls_, own_, ctx.dt_s, static_cast<double>(t_ns) * 1e-9);
   const ContactList& cl = contacts_ != nullptr ? *contacts_ : static_cast<const ContactList&>(kNoContacts);
 
   const double mark_ctl = controls_.get(Field::kPeriscopeMark);

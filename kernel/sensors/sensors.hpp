@@ -11,7 +11,8 @@
 //    edge marks), stadimeter_height_m (0: the type table's masthead height), tma_tracker
 //    (the tracker whose solution is shown; 0: the tracker of the last mark, else the first),
 //    solution_send (event: the shown solution goes to fire control).
-//  - kernel::OwnShip (t_sample_ns, NED position, heading, speed).
+//  - kernel::OwnShip (t_sample_ns, NED position, heading, speed); the wave field (the head,
+//    contacts' mastheads, ambient noise by sea state).
 //  - ContactList (net/dis/dis_contacts.hpp over the DIS entity table).
 // Outputs:
 //  - readout(): SensorReadout for the master state (crew copies it in emit).
@@ -52,9 +53,10 @@ using WaterfallRing = LatestRing<WaterfallRow, 8>;
 class SensorsComponent final : public Component {
  public:
   static constexpr size_t kMaxWaterfallReaders = 2;
-  // Configure phase. `contacts` may be null (no DIS: nothing to see).
+  // Configure phase. `contacts` may be null (no DIS: nothing to see); `waves` is the run's
+  // sea (dynamics/waves.hpp; a calm WaveField when [sea] state = 0) and must outlive this.
   SensorsComponent(const SensorsConfig& cfg, const ControlState& controls, const OwnShip& own,
-                   const ContactList* contacts, Rejections& rejections);
+                   const ContactList* contacts, const dynamics::WaveField& waves, Rejections& rejections);
 
   WaterfallRing* add_waterfall_reader();
 

@@ -13,7 +13,7 @@ namespace keel::kernel::sensors {
 
 inline constexpr size_t kMaxContactTypes = 32;
 inline constexpr size_t kMaxTablePoints = 8;
-inline constexpr int kMaxSeaState = 9;  // WMO sea state code 0..9
+inline constexpr int kMaxSeaState = 9;  // WMO sea state code 0..9 (dynamics::kMaxSeaState)
 
 // A piecewise-linear table y(x) (x increasing), clamped at both ends.
 struct Table1D {
@@ -71,11 +71,10 @@ struct SonarConfig {
   double beamwidth_rad = 0.1;          // main-lobe width for the waterfall rows
 };
 
-// The sea and the air ([sensors] in the run configuration, overridable per scenario).
+// The air and the errors ([sensors] in the run configuration). The sea itself (its state
+// and waves) is the run's wave field (dynamics/waves.hpp, [sea]).
 struct Environment {
-  int sea_state = 2;
   double visibility_m = 20'000;
-  std::array<double, kMaxSeaState + 1> wave_height_m{};  // significant wave height by sea state
   uint64_t seed = 1;  // observation errors (deterministic, part of the state)
 };
 

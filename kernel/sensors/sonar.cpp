@@ -22,7 +22,7 @@ double Sonar::transmission_loss_db(double range_m) const noexcept {
 }
 
 double Sonar::noise_db(double own_speed_mps) const noexcept {
-  const int ss = std::clamp(cfg_.environment.sea_state, 0, kMaxSeaState);
+  const int ss = std::clamp(sea_state_, 0, kMaxSeaState);
   return power_sum_db(s_.ambient_db[static_cast<size_t>(ss)], s_.self_noise_db.at(std::fabs(own_speed_mps)));
 }
 

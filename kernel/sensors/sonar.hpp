@@ -4,7 +4,8 @@
 //
 //   SE = SL(type, speed) - TL(R) - (NL - DI) - DT                          (Urick, ch. 2)
 //   TL = 20 log10(R / 1 m) + alpha R           spherical spreading plus absorption
-//   NL = 10 log10(10^(NL_ambient(sea state)/10) + 10^(NL_self(own speed)/10))
+//   NL = 10 log10(10^(NL_ambient(sea state)/10) + 10^(NL_self(own speed)/10)), the sea state
+//   the run's ([sea], dynamics/waves.hpp)
 // Figures: config/sensors/sonar.toml, each with its source. A contact with SE >= 0 is
 // detected; each detected contact gives one bearing every bearing_interval_s, true bearing
 // plus N(0, sigma), sigma = max(sigma_min, sigma_threshold 10^(-SE/20)) (the error shrinks
@@ -47,7 +48,8 @@ struct SonarTerms {
 
 class Sonar {
  public:
-  explicit Sonar(const SensorsConfig& cfg) noexcept : cfg_(cfg), s_(cfg.sonar) {}
+  // `sea_state`: WMO code of the run's sea ([sea] state: ambient noise).
+  Sonar(const SensorsConfig& cfg, int sea_state) noexcept : cfg_(cfg), s_(cfg.sonar), sea_state_(sea_state) {}
 
   [[nodiscard]] double transmission_loss_db(double range_m) const noexcept;
   [[nodiscard]] double noise_db(double own_speed_mps) const noexcept;  // NL (ambient + self)
@@ -75,6 +77,7 @@ class Sonar {
  private:
   const SensorsConfig& cfg_;
   const SonarConfig& s_;
+  int sea_state_;
   int64_t next_bearing_ns_ = 0;
   int64_t next_row_ns_ = 0;
   uint64_t bearings_ = 0, detected_ = 0, rows_ = 0;

@@ -21,7 +21,9 @@ namespace {
 constexpr int64_t kDtNs = 100'000'000;  // 10 Hz
 
 struct Rig {
-  explicit Rig(const SensorsConfig& cfg) : sensors(cfg, controls, own, &contacts, rej) {}
+  explicit Rig(const SensorsConfig& cfg, int sea_state = 0)
+      : waves(keel::dynamics::SeaConfig{sea_state, 1, 0.0, 3.3}), sensors(cfg, controls, own, &contacts, waves, rej) {}
+  keel::dynamics::WaveField waves;
   ControlState controls;
   OwnShip own = own_at(0, 0, 14.0, 10.0, 4.0);  // periscope depth, heading 010, 4 kn
   FakeContacts contacts;
@@ -202,9 +204,8 @@ TEST(Periscope, BeyondTheOpticalHorizonCannotBeMarked) {
   SensorsConfig cfg = shipped_config();
   cfg.environment.visibility_m = 60'000;  // clear air: the horizon limits
   Rig r(cfg);
-  // Head 2.12 m, merchant masthead 35 m, sea state 3 crests 0.44 m:
-  // 3.57 (sqrt 1.68 + sqrt 34.56) = 25.6 km.
-  const double horizon = optical_horizon_m(r.own.pos_ned_m[2] * 0 + 2.12 - 0.44, 35.0 - 0.44);
+  // Calm sea, head 2.12 m, merchant masthead 35 m: 3.57 (sqrt 2.12 + sqrt 35) = 26.3 km.
+  const double horizon = optical_horizon_m(21.0 - (14.0 + 0.3048 * 16.0), 35.0);
   r.contacts.add_polar(contact_id(1, 2, 3), kMerchant, r.own, horizon + 500.0, 30.0);
   r.raise_and_wait();
   r.point_at_true(30.0);
@@ -268,15 +269,41 @@ TEST(Periscope, TooDeepTheHeadIsUnderAndSeesNothing) {
   CHECK((r.sensors.readout().alarms & kAlarmHeadUnder) != 0);
   r.mark();
   LONGS_EQUAL(1, r.rej.count_of("periscope.head_under"));
-  // A high sea washes over a 2.1 m exposure (sea state 6: crests 2.5 m).
-  SensorsConfig rough = shipped_config();
-  rough.environment.sea_state = 6;
-  Rig s(rough);
+}
+
+TEST(Periscope, AHeadWashedUnderByAWaveSeesNothing) {
+  // Sea state 6 (Hs 5 m, sigma of eta 1.25 m) over a 1.1 m exposure: crests wash the
+  // head under. Over two minutes the head is under on some ticks and clear on others, the
+  // alarm follows the local wave height, and a mark while under is refused.
+  Rig s(shipped_config(), 6);
+  s.own.pos_ned_m[2] = 15.0;  // a metre deeper than periscope depth: 1.1 m of exposure
   s.contacts.add_polar(contact_id(1, 2, 3), kMerchant, s.own, 3000.0, 10.0);
   s.raise_and_wait();
   s.point_at_true(10.0);
-  s.mark();
-  LONGS_EQUAL(1, s.rej.count_of("periscope.head_under"));
+  int under = 0, clear = 0, refused_under = 0, marked = 0;
+  for (int i = 0; i < 1200; ++i) {
+    s.run(0.1);
+    const double eta = s.waves.height_m(0, 0, static_cast<double>(s.tick) * 0.1);
+    const double head = 21.0 - (15.0 + 0.3048 * 16.0) - eta;
+    DOUBLES_EQUAL(head, s.sensors.periscope().head_above_sea_m(), 1e-9);
+    const bool is_under = (s.sensors.readout().alarms & kAlarmHeadUnder) != 0;
+    CHECK(is_under == (head <= 0));
+    (is_under ? under : clear)++;
+    if (i % 10 == 0) {
+      const uint64_t before = s.rej.count_of("periscope.head_under");
+      s.controls.set(Field::kPeriscopeMark, 1);
+      s.run(0.1);
+      s.controls.set(Field::kPeriscopeMark, 0);
+      if (s.rej.count_of("periscope.head_under") > before) ++refused_under;
+      else ++marked;
+    }
+  }
+  std::printf("\n  sea state 6: head under %d of %d ticks; marks refused (head under) %d, made or other %d\n", under,
+              under + clear, refused_under, marked);
+  CHECK(under > 0);
+  CHECK(clear > under);
+  CHECK(refused_under > 0);
+  CHECK(marked > 0);
 }
 
 TEST(Periscope, BeyondVisibilityAndHiddenBySeaCannotBeMarked) {

@@ -45,7 +45,6 @@ inline SensorsConfig shipped_config() {
   if (!diag.ok()) std::printf("\n%s\n", diag.text().c_str());
   CHECK(diag.ok());
   CHECK(c.periscope.present);
-  c.environment.sea_state = 3;
   c.environment.visibility_m = 20'000;
   return c;
 }

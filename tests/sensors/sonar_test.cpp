@@ -19,7 +19,7 @@ namespace {
 // west at its speed; the own ship runs east at `own_kn` (closing). Bearings once a second.
 double first_detection_range(const SensorsConfig& cfg, ContactType type, double speed_kn, double own_kn,
                              double start_m, double* predicted = nullptr) {
-  Sonar sonar(cfg);
+  Sonar sonar(cfg, 3);
   TrackerTable trackers;  // large: the test's own
   Rng rng(7);
   FakeContacts contacts;
@@ -46,7 +46,7 @@ TEST_GROUP(Sonar){};
 
 TEST(Sonar, TermsFollowTheSonarEquation) {
   const SensorsConfig cfg = shipped_config();
-  Sonar s(cfg);
+  Sonar s(cfg, 3);
   // TL = 20 log10 R + alpha R: 10 km, 0.028 dB/km.
   DOUBLES_EQUAL(80.0 + 0.28, s.transmission_loss_db(10'000.0), 1e-9);
   // Sea state 3 ambient 69.5 dB, self noise at 15 kn 72 dB: 10 log10(10^6.95 + 10^7.2) = 73.94.
@@ -87,7 +87,7 @@ TEST(Sonar, MerchantIsHeardAtSeveralTimesTheRangeOfAQuietSubmarineAndSpeedShorte
 
 TEST(Sonar, BearingsAreNoisyAtTheConfiguredSigmaAndOneASecond) {
   const SensorsConfig cfg = shipped_config();
-  Sonar sonar(cfg);
+  Sonar sonar(cfg, 3);
   TrackerTable trackers;
   Rng rng(3);
   FakeContacts contacts;
@@ -115,7 +115,7 @@ TEST(Sonar, BearingsAreNoisyAtTheConfiguredSigmaAndOneASecond) {
 
 TEST(Sonar, WaterfallRowShowsTheContactAboveTheNoise) {
   const SensorsConfig cfg = shipped_config();
-  Sonar sonar(cfg);
+  Sonar sonar(cfg, 3);
   Rng rng(5);
   FakeContacts contacts;
   contacts.add(contact_id(1, 1, 1), kMerchant, 10'000.0 * std::cos(121 * kDeg), 10'000.0 * std::sin(121 * kDeg), 0, 15);

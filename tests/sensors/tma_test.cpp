@@ -39,7 +39,8 @@ struct TmaRun {
     contacts.add(contact_id(1, 9, 1), kMerchant, target_range_m * std::cos(target_bearing_deg * kDeg),
                  target_range_m * std::sin(target_bearing_deg * kDeg), target_course, target_kn);
     Rejections rej;
-    SensorsComponent s(cfg, controls, own, &contacts, rej);
+    const keel::dynamics::WaveField calm;
+    SensorsComponent s(cfg, controls, own, &contacts, calm, rej);
     const keel::alloc::Counts before = keel::alloc::this_thread();
     const auto ticks = static_cast<int64_t>(total_s * 10);
     for (int64_t k = 0; k < ticks; ++k) {
