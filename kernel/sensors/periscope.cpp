@@ -74,7 +74,7 @@ void Periscope::step(const ControlState& controls, const OwnShip& own, double dt
 }
 
 double Periscope::masthead_of(const Contact& c) const noexcept {
-  const ContactTypeInfo* t = find_type(cfg_, c.type);
+  const ContactTypeInfo* t = find_type(cfg_, type_of(c));
   return t != nullptr ? t->masthead_height_m : cfg_.default_masthead_height_m;
 }
 
@@ -114,7 +114,7 @@ Look Periscope::look(const Contact& c, const OwnShip& own) const noexcept {
   return l;
 }
 
-MarkResult Periscope::mark(const ContactList& contacts, const OwnShip& own, double stadimeter_height_m,
+MarkResult Periscope::mark(const kernel::ContactList& contacts, const OwnShip& own, double stadimeter_height_m,
                            int64_t t_ns, Rng& rng) const noexcept {
   MarkResult res;
   if (mast_ != Mast::kRaised) {
@@ -129,19 +129,20 @@ MarkResult Periscope::mark(const ContactList& contacts, const OwnShip& own, doub
   bool have_visible = false, have_any = false;
   Look best{}, best_any{};
   Contact best_c{}, best_any_c{};
-  const size_t n = contacts.size();
+  const size_t n = contacts.contact_count();
+  Contact c;
   for (size_t i = 0; i < n; ++i) {
-    const Contact c = contacts.at(i);
+    if (!contacts.contact(i, c)) continue;
     const Look l = look(c, own);
     if (l.sight == Sight::kOutsideFov) continue;
     if (!have_any || l.offset_rad < best_any.offset_rad ||
-        (l.offset_rad == best_any.offset_rad && c.id < best_any_c.id)) {
+        (l.offset_rad == best_any.offset_rad && id_of(c) < id_of(best_any_c))) {
       best_any = l;
       best_any_c = c;
       have_any = true;
     }
     if (l.sight == Sight::kVisible &&
-        (!have_visible || l.offset_rad < best.offset_rad || (l.offset_rad == best.offset_rad && c.id < best_c.id))) {
+        (!have_visible || l.offset_rad < best.offset_rad || (l.offset_rad == best.offset_rad && id_of(c) < id_of(best_c)))) {
       best = l;
       best_c = c;
       have_visible = true;
@@ -149,14 +150,14 @@ MarkResult Periscope::mark(const ContactList& contacts, const OwnShip& own, doub
   }
   if (!have_visible) {
     res.sight = have_any ? best_any.sight : Sight::kOutsideFov;
-    res.contact = have_any ? best_any_c.id : 0;
+    res.contact = have_any ? id_of(best_any_c) : 0;
     return res;
   }
   const double power = magnification();
   Observation& o = res.obs;
   o.t_ns = t_ns;
   o.source = Source::kPeriscope;
-  o.contact = best_c.id;
+  o.contact = id_of(best_c);
   o.own_north_m = own.pos_ned_m[0];
   o.own_east_m = own.pos_ned_m[1];
   o.bearing_sigma_rad = p_.bearing_sigma_1x_rad / power;
@@ -173,7 +174,7 @@ MarkResult Periscope::mark(const ContactList& contacts, const OwnShip& own, doub
     o.range_sigma_m = o.range_m * o.range_m * sigma_alpha / h_set;
   }
   res.sight = Sight::kVisible;
-  res.contact = best_c.id;
+  res.contact = id_of(best_c);
   return res;
 }
 

@@ -100,7 +100,7 @@ class Periscope {
 
   [[nodiscard]] Look look(const Contact& c, const OwnShip& own) const noexcept;
   // A mark now: the nearest visible contact to the crosshair.
-  [[nodiscard]] MarkResult mark(const ContactList& contacts, const OwnShip& own, double stadimeter_height_m,
+  [[nodiscard]] MarkResult mark(const kernel::ContactList& contacts, const OwnShip& own, double stadimeter_height_m,
                                 int64_t t_ns, Rng& rng) const noexcept;
 
   [[nodiscard]] Mast mast() const noexcept { return mast_; }

@@ -12,7 +12,7 @@ int64_t to_ns(double s) noexcept { return static_cast<int64_t>(std::llround(s * 
 }  // namespace
 
 SensorsComponent::SensorsComponent(const SensorsConfig& cfg, const ControlState& controls, const OwnShip& own,
-                                   const ContactList* contacts, const dynamics::WaveField& waves,
+                                   const kernel::ContactList* contacts, const dynamics::WaveField& waves,
                                    Rejections& rejections)
     : cfg_(cfg),
       controls_(controls),
@@ -35,16 +35,16 @@ WaterfallRing* SensorsComponent::add_waterfall_reader() {
 }
 
 namespace {
-class EmptyContacts final : public ContactList {
+class EmptyContacts final : public kernel::ContactList {
  public:
-  [[nodiscard]] size_t size() const noexcept override { return 0; }
-  [[nodiscard]] Contact at(size_t) const noexcept override { return {}; }
+  [[nodiscard]] size_t contact_count() const noexcept override { return 0; }
+  bool contact(size_t, Contact&) const noexcept override { return false; }
 };
 const EmptyContacts kNoContacts;
 }  // namespace
 
 void SensorsComponent::do_mark(int64_t t_ns, uint64_t tick) noexcept {
-  const ContactList& cl = contacts_ != nullptr ? *contacts_ : static_cast<const ContactList&>(kNoContacts);
+  const kernel::ContactList& cl = contacts_ != nullptr ? *contacts_ : static_cast<const kernel::ContactList&>(kNoContacts);
   const MarkResult m = periscope_.mark(cl, own_, controls_.get(Field::kStadimeterHeightM), t_ns, rng_);
   if (m.sight != Sight::kVisible) {
     const auto s = static_cast<size_t>(m.sight);
@@ -72,7 +72,7 @@ uint8_t SensorsComponent::shown_tracker() const noexcept {
 void SensorsComponent::step(const TickContext& ctx) noexcept {
   const int64_t t_ns = own_.t_sample_ns != 0 ? own_.t_sample_ns : ctx.sim_time_ns + ctx.dt_ns;
   periscope_.step(controls_, own_, ctx.dt_s, static_cast<double>(t_ns) * 1e-9);
-  const ContactList& cl = contacts_ != nullptr ? *contacts_ : static_cast<const ContactList&>(kNoContacts);
+  const kernel::ContactList& cl = contacts_ != nullptr ? *contacts_ : static_cast<const kernel::ContactList&>(kNoContacts);
 
   const double mark_ctl = controls_.get(Field::kPeriscopeMark);
   if (mark_ctl != 0 && last_mark_ctl_ == 0 && cfg_.periscope.present) do_mark(t_ns, ctx.tick);
@@ -113,9 +113,10 @@ void SensorsComponent::step(const TickContext& ctx) noexcept {
   last_send_ctl_ = send_ctl;
   in_view_ = 0;
   if (periscope_.raised()) {
-    const size_t n = cl.size();
+    const size_t n = cl.contact_count();
+    Contact c;
     for (size_t i = 0; i < n; ++i) {
-      if (periscope_.look(cl.at(i), own_).sight == Sight::kVisible) ++in_view_;
+      if (cl.contact(i, c) && periscope_.look(c, own_).sight == Sight::kVisible) ++in_view_;
     }
   }
   fill_readout();

@@ -13,7 +13,7 @@
 //    solution_send (event: the shown solution goes to fire control).
 //  - kernel::OwnShip (t_sample_ns, NED position, heading, speed); the wave field (the head,
 //    contacts' mastheads, ambient noise by sea state).
-//  - ContactList (net/dis/dis_contacts.hpp over the DIS entity table).
+//  - kernel::ContactList (kernel/contacts.hpp: the DIS component's contact list).
 // Outputs:
 //  - readout(): SensorReadout for the master state (crew copies it in emit).
 //  - trackers(), solution(), sent_solution() (fire control's target solution input).
@@ -56,7 +56,7 @@ class SensorsComponent final : public Component {
   // Configure phase. `contacts` may be null (no DIS: nothing to see); `waves` is the run's
   // sea (dynamics/waves.hpp; a calm WaveField when [sea] state = 0) and must outlive this.
   SensorsComponent(const SensorsConfig& cfg, const ControlState& controls, const OwnShip& own,
-                   const ContactList* contacts, const dynamics::WaveField& waves, Rejections& rejections);
+                   const kernel::ContactList* contacts, const dynamics::WaveField& waves, Rejections& rejections);
 
   WaterfallRing* add_waterfall_reader();
 
@@ -87,7 +87,7 @@ class SensorsComponent final : public Component {
   SensorsConfig cfg_;
   const ControlState& controls_;
   const OwnShip& own_;
-  const ContactList* contacts_;
+  const kernel::ContactList* contacts_;
   Rejections& rej_;
   Periscope periscope_;
   Sonar sonar_;

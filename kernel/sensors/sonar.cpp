@@ -36,7 +36,7 @@ SonarTerms Sonar::terms(const Contact& c, const OwnShip& own) const noexcept {
   SonarTerms t;
   const double range = std::hypot(c.pos_ned_m[0] - own.pos_ned_m[0], c.pos_ned_m[1] - own.pos_ned_m[1],
                                    c.pos_ned_m[2] - own.pos_ned_m[2]);
-  t.source_level_db = source_level_db(c.type, std::hypot(c.vel_ned_mps[0], c.vel_ned_mps[1]));
+  t.source_level_db = source_level_db(type_of(c), std::hypot(c.vel_ned_mps[0], c.vel_ned_mps[1]));
   t.transmission_loss_db = transmission_loss_db(range);
   t.noise_db = noise_db(own.speed_mps);
   t.signal_excess_db =
@@ -55,27 +55,28 @@ double Sonar::detection_range_m(double source_level_db, double own_speed_mps) co
   return lo;
 }
 
-bool Sonar::step(const ContactList& contacts, const OwnShip& own, int64_t t_ns, TrackerTable& trackers,
+bool Sonar::step(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, TrackerTable& trackers,
                  Rng& rng) noexcept {
   if (!s_.present || t_ns < next_bearing_ns_) return false;
   next_bearing_ns_ = t_ns + interval_ns(s_.bearing_interval_s);
   uint64_t held = 0;
-  const size_t n = contacts.size();
+  const size_t n = contacts.contact_count();
+  Contact c;
   for (size_t i = 0; i < n; ++i) {
-    const Contact c = contacts.at(i);
+    if (!contacts.contact(i, c)) continue;
     const double dn = c.pos_ned_m[0] - own.pos_ned_m[0], de = c.pos_ned_m[1] - own.pos_ned_m[1];
     if (std::hypot(dn, de) > s_.max_range_m) continue;
     const SonarTerms st = terms(c, own);
     Tracker* existing = nullptr;
     if (st.signal_excess_db < 0) {
-      if (const Tracker* t = trackers.find_contact(c.id)) {
+      if (const Tracker* t = trackers.find_contact(id_of(c))) {
         existing = trackers.number(t->number);
         existing->held = false;
         existing->signal_excess_db = st.signal_excess_db;
       }
       continue;
     }
-    Tracker* t = trackers.for_contact(c.id, t_ns);
+    Tracker* t = trackers.for_contact(id_of(c), t_ns);
     if (t == nullptr) continue;  // every tracker taken (counted by the table)
     ++held;
     t->held = true;
@@ -83,7 +84,7 @@ bool Sonar::step(const ContactList& contacts, const OwnShip& own, int64_t t_ns, 
     Observation o;
     o.t_ns = t_ns;
     o.source = Source::kSonar;
-    o.contact = c.id;
+    o.contact = id_of(c);
     o.own_north_m = own.pos_ned_m[0];
     o.own_east_m = own.pos_ned_m[1];
     o.bearing_sigma_rad = std::max(s_.bearing_sigma_min_rad, s_.bearing_sigma_rad * std::pow(10.0, -st.signal_excess_db / 20.0));
@@ -95,7 +96,7 @@ bool Sonar::step(const ContactList& contacts, const OwnShip& own, int64_t t_ns, 
   return true;
 }
 
-bool Sonar::waterfall(const ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng,
+bool Sonar::waterfall(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng,
                       WaterfallRow& row) noexcept {
   if (!s_.present || t_ns < next_row_ns_) return false;
   next_row_ns_ = t_ns + interval_ns(s_.waterfall_interval_s);
@@ -105,9 +106,10 @@ bool Sonar::waterfall(const ContactList& contacts, const OwnShip& own, int64_t t
   };
   std::array<Src, kWaterfallSources> src{};
   size_t ns = 0;
-  const size_t n = contacts.size();
+  const size_t n = contacts.contact_count();
+  Contact c;
   for (size_t i = 0; i < n && ns < kWaterfallSources; ++i) {
-    const Contact c = contacts.at(i);
+    if (!contacts.contact(i, c)) continue;
     const double dn = c.pos_ned_m[0] - own.pos_ned_m[0], de = c.pos_ned_m[1] - own.pos_ned_m[1];
     if (std::hypot(dn, de) > s_.max_range_m) continue;
     const SonarTerms st = terms(c, own);

@@ -60,9 +60,9 @@ class Sonar {
 
   // One interval's bearings: appends an observation to each detected contact's tracker.
   // Returns true when this tick was a bearing tick.
-  bool step(const ContactList& contacts, const OwnShip& own, int64_t t_ns, TrackerTable& trackers, Rng& rng) noexcept;
+  bool step(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, TrackerTable& trackers, Rng& rng) noexcept;
   // A waterfall row when one is due at t_ns (true), into `row`.
-  bool waterfall(const ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng, WaterfallRow& row) noexcept;
+  bool waterfall(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng, WaterfallRow& row) noexcept;
 
   [[nodiscard]] uint64_t bearings() const noexcept { return bearings_; }
   [[nodiscard]] uint64_t detected() const noexcept { return detected_; }  // contacts held in the last interval

@@ -2,11 +2,17 @@
 
 namespace keel::net::dis {
 
-kernel::sensors::Contact contact_of(const RemoteEntity& e, const dynamics::NedOrigin& origin) noexcept {
-  kernel::sensors::Contact c;
-  c.id = kernel::sensors::contact_id(e.id.site, e.id.application, e.id.entity);
-  c.type = {e.type.kind, e.type.domain, e.type.country, e.type.category,
-            e.type.subcategory, e.type.specific, e.type.extra};
+void contact_of(const RemoteEntity& e, const dynamics::NedOrigin& origin, kernel::Contact& c) noexcept {
+  c.site = e.id.site;
+  c.application = e.id.application;
+  c.entity = e.id.entity;
+  c.kind = e.type.kind;
+  c.domain = e.type.domain;
+  c.country = e.type.country;
+  c.category = e.type.category;
+  c.force_id = e.force_id;
+  c.marking = {};
+  for (size_t i = 0; i < e.marking.chars.size() && i + 1 < c.marking.size(); ++i) c.marking[i] = e.marking.chars[i];
   c.pos_ned_m = {e.pos_ned_m.x(), e.pos_ned_m.y(), e.pos_ned_m.z()};
   Vec3 v_ecef = e.dr.v0_mps;
   if (e.dr.algorithm == 1) {
@@ -16,9 +22,14 @@ kernel::sensors::Contact contact_of(const RemoteEntity& e, const dynamics::NedOr
   }
   const Vec3 v = origin.vec_ned_from_ecef(v_ecef);
   c.vel_ned_mps = {v.x(), v.y(), v.z()};
-  return c;
+  c.appearance = e.appearance;
+  c.destroyed = ((e.appearance >> 3) & 0x3u) == 3u;  // damage: destroyed (SISO-REF-010 general appearance)
 }
 
-kernel::sensors::Contact DisContacts::at(size_t i) const noexcept { return contact_of(table_[i], origin_); }
+bool DisContacts::contact(size_t i, kernel::Contact& out) const noexcept {
+  if (i >= table_.size()) return false;
+  contact_of(table_[i], origin_, out);
+  return true;
+}
 
 }  // namespace keel::net::dis

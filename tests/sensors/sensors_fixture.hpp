@@ -19,7 +19,7 @@
 namespace sensors_test {
 
 using keel::kernel::OwnShip;
-using keel::kernel::sensors::Contact;
+using keel::kernel::Contact;
 using keel::kernel::sensors::ContactType;
 using keel::kernel::sensors::SensorsConfig;
 
@@ -49,17 +49,27 @@ inline SensorsConfig shipped_config() {
   return c;
 }
 
-class FakeContacts final : public keel::kernel::sensors::ContactList {
+class FakeContacts final : public keel::kernel::ContactList {
  public:
   static constexpr size_t kCapacity = 64;
-  [[nodiscard]] size_t size() const noexcept override { return n; }
-  [[nodiscard]] Contact at(size_t i) const noexcept override { return c[i]; }
+  [[nodiscard]] size_t contact_count() const noexcept override { return n; }
+  bool contact(size_t i, Contact& out) const noexcept override {
+    if (i >= n) return false;
+    out = c[i];
+    return true;
+  }
   // A contact at (range, true bearing) from (north, east), on a course at a speed.
   Contact& add(uint64_t id, ContactType type, double north_m, double east_m, double course_deg = 0,
                double speed_kn = 0, double depth_m = 0) {
     Contact& k = c[n++];
-    k.id = id;
-    k.type = type;
+    k = Contact{};
+    k.site = static_cast<uint16_t>(id >> 32);
+    k.application = static_cast<uint16_t>(id >> 16);
+    k.entity = static_cast<uint16_t>(id);
+    k.kind = type.kind;
+    k.domain = type.domain;
+    k.country = type.country;
+    k.category = type.category;
     k.pos_ned_m = {north_m, east_m, depth_m};
     k.vel_ned_mps = {speed_kn * kKn * std::cos(course_deg * kDeg), speed_kn * kKn * std::sin(course_deg * kDeg), 0};
     return k;
