@@ -1,6 +1,6 @@
 # Keel build. GNU make, out of tree into $(BUILD), binaries in $(BUILD)/bin.
 #   make            build everything
-#   make run        run Keel on its embedded default (installs deps first)
+#   make run        run Keel on its embedded demo: a three-person crew (installs deps first)
 #   make test       build and run every test; last line "N passed, N failed"
 #   make SAN=1 test the same under ASan + UBSan (in build/san)
 #   make SAN=thread test-unit   the unit suites under ThreadSanitizer (in build/tsan)
@@ -125,9 +125,10 @@ export CYCLONEDDS_URI := file://$(CURDIR)/config/cyclonedds-loopback.xml
 export KEEL_BIN := $(CURDIR)/$(BIN)
 export KEEL_BUILD := $(CURDIR)/$(BUILD)
 
+# The embedded demo: a scripted three-person crew on the console CAN bus (keel run --demo).
 run: deps
-	@$(MAKE) --no-print-directory $(BIN)/keel
-	$(BIN)/keel run
+	@$(MAKE) --no-print-directory $(BIN)/keel $(BIN)/keel-console $(BIN)/keel-listen
+	$(BIN)/keel run --demo
 
 test: deps
 	@$(MAKE) --no-print-directory all

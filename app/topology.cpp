@@ -66,10 +66,11 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     t->verifier_ = std::make_unique<kernel::ReplayVerifier>(*opt.replay);
     t->kernel_->add_recorder(t->verifier_.get());
   }
-  // Batch scenario: its [[orders]], [[claims]] and [[faults]] as inputs (logged and
-  // arbitrated like any input): station 0's as kOrder/kClaim, other stations' as signed crew
-  // wire messages with heartbeats, exactly what a network panel sends (kernel/crew/scenario_crew).
-  if (opt.mode == Mode::kBatch && opt.scenario) {
+  // Scenario (batch, or live on the real clock): its [[orders]], [[claims]] and [[faults]]
+  // as inputs (logged and arbitrated like any input): station 0's as kOrder/kClaim, other
+  // stations' as signed crew wire messages with heartbeats, exactly what a network panel
+  // sends (kernel/crew/scenario_crew). A replay takes them from the input log instead.
+  if (opt.mode != Mode::kReplay && opt.scenario) {
     kernel::crew::ScenarioCrew sc = opt.scenario->crew;
     for (const auto& o : opt.scenario->orders) {
       kernel::crew::ScenarioCrewOrder co = o.crew;
@@ -114,6 +115,22 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
       return nullptr;
     }
     t->kernel_->add_source(t->can_bus_.get());
+    if (opt.demo) {
+      t->demo_runner_ = DemoCrewRunner::create(*opt.demo, cfg.can.bus, cfg.crew.eot_speeds_kn, err);
+      if (!t->demo_runner_) {
+        diag.error("demo crew", 0, "", err);
+        return nullptr;
+      }
+    }
+  }
+  if (opt.mode == Mode::kBatch && opt.demo) {
+    std::string err;
+    t->demo_source_ = std::make_unique<DemoCrewSource>(*opt.demo, cfg.crew.eot_speeds_kn, err);
+    if (!t->demo_source_->ok()) {
+      diag.error("demo crew", 0, "", err);
+      return nullptr;
+    }
+    t->kernel_->add_source(t->demo_source_.get());
   }
   if (opt.mode != Mode::kReplay && !cfg.can.replay.empty()) {
     t->can_replay_ = std::make_unique<hal::CandumpReplaySource>();
@@ -129,8 +146,9 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     t->kernel_->add_source(t->can_replay_.get());
   }
   t->can_ = std::make_unique<panels_can::CanConsoles>(cfg.can.consoles, *t->crew_, t->kernel_->rejections());
+  hal::CanTx* can_tx = t->can_bus_ ? static_cast<hal::CanTx*>(t->can_bus_.get()) : t->demo_source_.get();
   t->can_out_ = std::make_unique<panels_can::CanMasterOut>(cfg.can.consoles, *t->crew_, *t->can_, t->ownship_,
-                                                           t->can_bus_.get());
+                                                           can_tx);
   t->kernel_->add_component(t->can_.get());
   t->kernel_->add_component(t->crew_.get());
   // The own ship: reads the settled control positions in actuate, steps the dynamics and
@@ -192,6 +210,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
 void Topology::freeze() {
   kernel_->freeze();
   if (can_bus_) can_bus_->start();
+  if (demo_runner_) demo_runner_->start();
   if (dis_transport_) dis_transport_->start();
 }
 

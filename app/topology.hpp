@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/csv_writer.hpp"
+#include "app/demo_crew.hpp"
 #include "app/run_config.hpp"
 #include "config/scenario.hpp"
 #include "config/toml_reader.hpp"
@@ -42,9 +43,10 @@ struct RunOptions {
   uint64_t max_ticks = 0;        // 0: until stopped (live) or until the inputs end
   std::string log_path;          // record an input log here ("" = none)
   const kernel::InputLog* replay = nullptr;  // kReplay: the log to re-run
-  const config::Scenario* scenario = nullptr;  // kBatch: timed orders from a scenario file
+  const config::Scenario* scenario = nullptr;  // kBatch, kLive: timed inputs from a scenario file
   std::string csv_path;                        // kBatch: own-ship CSV output ("" = none)
   double csv_interval_s = 0;                   // 0: a row every tick
+  const DemoSetup* demo = nullptr;             // kLive, kBatch: the demo crew on the CAN bus
 };
 
 class Topology {
@@ -76,6 +78,9 @@ class Topology {
   hal::CandumpReplaySource* can_replay() noexcept { return can_replay_.get(); }
   panels_can::CanConsoles& can() noexcept { return *can_; }
   panels_can::CanMasterOut& can_out() noexcept { return *can_out_; }
+  // The demo crew (app/demo_crew.hpp): its thread in live runs, its source in batch runs.
+  DemoCrewRunner* demo_runner() noexcept { return demo_runner_.get(); }
+  DemoCrewSource* demo_source() noexcept { return demo_source_.get(); }
   // What the real-time set-up got (live runs), for the summary.
   std::optional<hal::RealtimeResult> realtime;
 
@@ -83,6 +88,7 @@ class Topology {
   void freeze();
   void run(const std::atomic<bool>& stop) noexcept {
     kernel_->run(stop);
+    if (demo_runner_) demo_runner_->stop();
     if (can_bus_) can_bus_->stop();  // send what is queued, join the CAN I/O thread
     if (dds_) dds_->stop();  // flush and join the DDS I/O threads before the summary
   }
@@ -107,6 +113,8 @@ class Topology {
   std::unique_ptr<hal::CandumpReplaySource> can_replay_;
   std::unique_ptr<panels_can::CanConsoles> can_;
   std::unique_ptr<panels_can::CanMasterOut> can_out_;
+  std::unique_ptr<DemoCrewRunner> demo_runner_;
+  std::unique_ptr<DemoCrewSource> demo_source_;
   net::dis::DisComponent* dis_ = nullptr;                   // owned by components_
   std::unique_ptr<net::dis::UdpTransport> dis_transport_;  // outlives the kernel's use of it
   std::unique_ptr<net::dds::Bridge> dds_;  // live mode with [dds] enabled: source and last component

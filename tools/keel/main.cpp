@@ -2,6 +2,7 @@
 // Exit codes: 0 ok, 2 usage, 3 bad configuration, 4 runtime fault (README.md).
 // The last line on stdout of run, batch and replay is one JSON summary object.
 #include <csignal>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <cstdio>
 #include <iostream>
@@ -9,9 +10,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+
 #include "app/run_config.hpp"
 #include "app/summary.hpp"
 #include "app/topology.hpp"
+#include "net/dis/config.hpp"
 #include "config/uuvmodel_import.hpp"
 #include "hal/realtime.hpp"
 #include "kernel/crew/auth.hpp"
@@ -43,6 +50,9 @@ struct CommonRun {
   std::string can_bus;     // --can SPEC
   std::string can_log;     // --can-log FILE
   std::string can_replay;  // --can-replay FILE
+  bool demo = false;       // --demo: the built-in three-person crew
+  std::string run_dir;     // --run-dir DIR: where --demo keeps its keys and input log
+  std::string demo_gateway = "cannelloni:127.0.0.1:20001:20000";  // --demo-gateway SPEC|none
 };
 
 // A TOML basic string for `s`.
@@ -120,6 +130,16 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   });
   keel::app::StatusPrinter printer(topo.kernel(), o.quiet || progress);
   bool warned = false;
+  size_t narrated = 0;  // demo script steps printed
+  auto narrate = [&] {
+    auto* demo = topo.demo_runner();
+    if (!demo || o.quiet) return;
+    const auto script = keel::panels_can::demo_script();
+    for (const size_t done = demo->steps_done(); narrated < done; ++narrated) {
+      const auto& st = script[narrated];
+      if (*st.say) std::fprintf(stderr, "keel: demo t=%5.1fs %s\n", st.t_s, st.say);
+    }
+  };
   for (;;) {
     // Wake often enough to print once a second and to drain events promptly.
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -127,6 +147,7 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
       if (auto w = topo.realtime->warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
       warned = true;
     }
+    narrate();
     printer.poll(false);
     if (progress) print_progress(topo, progress_total_ticks, false);
     if (printer.kernel_done()) break;
@@ -140,7 +161,8 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   return 0;
 }
 
-int finish(keel::app::Topology& topo, ExitCode rc_ok) {
+// `note`: printed on stderr just before the summary.
+int finish(keel::app::Topology& topo, ExitCode rc_ok, const std::string& note = "") {
   ExitCode rc = rc_ok;
   std::string log_error;
   if (auto* csv = topo.csv()) {
@@ -158,8 +180,111 @@ int finish(keel::app::Topology& topo, ExitCode rc_ok) {
       std::cerr << "keel: " << log_error << '\n';
     }
   }
+  if (!note.empty()) std::cerr << note;
   std::cout << keel::app::summary_json(topo) << std::endl;
   return code(rc);
+}
+
+// Fresh random keys for `stations` (ID:NAME each). False and `error` when OpenSSL fails.
+bool fresh_keys(const std::vector<std::pair<int, std::string>>& stations,
+                std::vector<keel::kernel::crew::StationKey>& keys, std::string& error) {
+  for (const auto& [id, name] : stations) {
+    keel::kernel::crew::StationKey k;
+    k.id = static_cast<keel::kernel::crew::StationId>(id);
+    k.name = name;
+    if (!keel::kernel::crew::random_key(k.key)) {
+      error = "OpenSSL RAND_bytes failed";
+      return false;
+    }
+    keys.push_back(k);
+  }
+  return true;
+}
+
+// mkdir -p with mode 0700 for what it creates. False and `error` naming the directory.
+bool make_dirs(const std::string& path, std::string& error) {
+  for (size_t i = 1; i <= path.size(); ++i) {
+    if (i != path.size() && path[i] != '/') continue;
+    const std::string d = path.substr(0, i);
+    if (::mkdir(d.c_str(), 0700) != 0 && errno != EEXIST) {
+      error = d + ": cannot create directory: " + std::strerror(errno);
+      return false;
+    }
+  }
+  return true;
+}
+
+// --demo: the run directory (created 0700), its key file (0600, fresh keys for the three
+// demo stations and a fourth for a visitor's keel-console) and the configuration overlay.
+// Returns "" and fills `demo`, `over` and `o.log_path`, or the error line.
+std::string prepare_demo(CommonRun& o, keel::app::DemoSetup& demo, std::string& over) {
+  if (!o.can_bus.empty()) return "--demo runs its crew on the in-process bus; leave out --can";
+  if (o.run_dir.empty()) {
+    const char* state = std::getenv("XDG_STATE_HOME");
+    const char* home = std::getenv("HOME");
+    std::string base = state && *state ? std::string(state) : std::string(home && *home ? home : "/tmp") + "/.local/state";
+    char stamp[32];
+    const std::time_t now = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&now, &tm);
+    std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
+    o.run_dir = base + "/keel/runs/" + stamp + "-" + std::to_string(::getpid());
+  }
+  std::string err;
+  if (!make_dirs(o.run_dir, err)) return err;
+  const std::string keys_path = o.run_dir + "/crew-keys.toml";
+  std::vector<keel::kernel::crew::StationKey> keys;
+  if (!fresh_keys({{1, "demo-ood"}, {2, "demo-helm"}, {3, "demo-weapons"}, {4, "visitor"}}, keys, err) ||
+      !keel::kernel::crew::write_key_file(keys_path, keys, err)) {
+    return keys_path + ": " + err;
+  }
+  demo.keys = keys;
+  demo.gateway = o.demo_gateway == "none" ? std::string() : o.demo_gateway;
+  o.crew_keys = keys_path;
+  o.can_bus = "inproc:demo";
+  if (o.log_path.empty()) o.log_path = o.run_dir + "/input.keellog";
+  // 50 m, course 000, 8 kn (81 rpm on the generic SSN): the crew's orders show at once.
+  over += "vehicle.initial.depth_m = 50.0\nvehicle.initial.heading_deg = 0.0\n"
+          "vehicle.initial.speed_mps = 4.12\nvehicle.initial.rpm = 81.0\n";
+  return {};
+}
+
+// The directory this executable is in (the other tools are its siblings).
+std::string bin_dir() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("build/bin") : p.parent_path().string();
+}
+
+void print_demo_banner(const CommonRun& o, keel::app::Topology& topo) {
+  const std::string keys = o.run_dir + "/crew-keys.toml";
+  const std::string bin = bin_dir();
+  std::cerr << "keel: DEMO: a three-person crew on the console CAN bus (in-process), signed frames from\n"
+               "keel:   keel-console's encoder: OOD station 1, Helmsman station 2, Weapons Officer station 3.\n"
+               "keel:   The OOD orders 18 m (periscope depth), course 090, ahead standard; the Helmsman follows.\n";
+  std::cerr << "keel: run directory " << o.run_dir << " (fresh keys, mode 0600: " << keys << ")\n";
+  if (topo.dis()) {
+    std::cerr << "keel: DIS Entity State PDUs to " << keel::net::dis::format_endpoint(topo.config().dis.destination)
+              << " (marking " << topo.config().dis.marking << ")\n";
+  }
+  std::cerr << "keel: attach:\n";
+  if (auto* r = topo.demo_runner(); r && r->gateway_open()) {
+    // The gateway spec is peer:local as Keel sees it; the console sees it the other way round.
+    std::string spec = o.demo_gateway;  // cannelloni:HOST:PEER:LOCAL
+    const auto c3 = spec.rfind(':');
+    const auto c2 = spec.rfind(':', c3 - 1);
+    const std::string host_part = spec.substr(0, c2);
+    const std::string peer = spec.substr(c2 + 1, c3 - c2 - 1), local = spec.substr(c3 + 1);
+    std::cerr << "keel:   " << bin << "/keel-console --can " << host_part << ":" << local << ":" << peer
+              << " --station 4 --role all --key-file " << keys << "\n";
+  } else if (auto* rr = topo.demo_runner(); rr && !rr->gateway_note().empty()) {
+    std::cerr << "keel:   (" << rr->gateway_note() << ")\n";
+  }
+  if (topo.dds()) {
+    std::cerr << "keel:   " << bin << "/keel-listen --topic vehicle_state   (DDS, loopback)\n";
+    if (std::filesystem::exists(bin + "/keel-render")) std::cerr << "keel:   " << bin << "/keel-render   (DDS)\n";
+  }
+  std::cerr << "keel: Ctrl-C ends the run: a JSON summary, and the input log that replays it.\n";
 }
 
 int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
@@ -192,6 +317,20 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
       scenario_over += "vehicle.initial." + k + " = " + n + "\n";
     }
   }
+  keel::app::DemoSetup demo;
+  if (o.demo) {
+    if (scenario) {
+      std::cerr << "keel: --demo and --scenario: choose one\n";
+      return code(ExitCode::kUsage);
+    }
+    if (const std::string e = prepare_demo(o, demo, scenario_over); !e.empty()) {
+      std::cerr << "keel: " << e << '\n';
+      return code(e.rfind("--", 0) == 0 ? ExitCode::kUsage : ExitCode::kRuntimeFault);
+    }
+    if (mode == keel::app::Mode::kBatch && o.duration_s <= 0) {
+      o.duration_s = keel::panels_can::demo_script().back().t_s;
+    }
+  }
   auto text = effective_config(o, diag, scenario_over);
   keel::app::RunConfig cfg;
   if (text) cfg = keel::app::read_run_config(*text, o.config_path.empty() ? "embedded default" : o.config_path, files, diag);
@@ -203,6 +342,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   opt.mode = mode;
   opt.log_path = o.log_path;
   opt.scenario = scenario ? &*scenario : nullptr;
+  opt.demo = o.demo ? &demo : nullptr;
   opt.csv_path = o.csv_path;
   opt.csv_interval_s = scenario ? scenario->output_interval_s : 0.0;
   if (o.duration_s > 0) {
@@ -221,9 +361,26 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
     std::cerr << "keel: dds on domain " << dds->config().domain_id << " ("
               << keel::net::dds::config_source() << ")\n";
   }
+  if (o.demo) print_demo_banner(o, *topo);
+  if (mode == keel::app::Mode::kLive && !o.demo && !scenario && o.config_path.empty() && o.can_bus.empty() &&
+      o.can_replay.empty() && !o.quiet) {
+    std::cerr << "keel: the embedded default with nothing driving the boat; for the crew demo run "
+                 "`keel run --demo` (make run), for a scenario `keel run --scenario FILE`\n";
+  }
+  if (scenario && mode == keel::app::Mode::kLive && !o.quiet) {
+    std::cerr << "keel: scenario " << scenario->file
+              << (scenario->description.empty() ? std::string() : ": " + scenario->description) << " ("
+              << scenario->orders.size() << " orders, " << scenario->crew.claims.size() << " claims, "
+              << scenario->crew.faults.size() << " faults, " << o.duration_s << " s on the real clock)\n";
+  }
   run_topology(*topo, o, mode == keel::app::Mode::kLive && !o.no_realtime,
                mode == keel::app::Mode::kBatch ? opt.max_ticks : 0);
-  return finish(*topo, ExitCode::kOk);
+  std::string note;
+  if (o.demo && !o.log_path.empty()) {
+    note = "keel: input log " + o.log_path + "\nkeel: replay it with: keel replay " + o.log_path +
+           "   (gives the same state_hash)\n";
+  }
+  return finish(*topo, ExitCode::kOk, note);
 }
 
 int cmd_replay(const std::string& path, bool quiet) {
@@ -389,6 +546,12 @@ int main(int argc, char** argv) {
     sub->add_option("--vehicle", o.vehicle_path, "Vehicle file (overrides [vehicle] file; default config/vehicles/ssn.toml)");
     sub->add_option("--can-replay", o.can_replay, "Play this candump log in as console CAN frames ([can] replay)")
         ->check(CLI::ExistingFile);
+    sub->add_flag("--demo", o.demo,
+                  "The built-in demo: a scripted three-person crew (OOD, Helmsman, Weapons Officer) sending "
+                  "signed console CAN frames on the in-process bus (make run)");
+    sub->add_option("--run-dir", o.run_dir,
+                    "--demo: directory for the run's fresh key file and input log "
+                    "(default $XDG_STATE_HOME/keel/runs/STAMP-PID, or ~/.local/state/...)");
   };
   auto* run = app.add_subcommand("run", "Run Keel in real time on its configuration");
   add_common(run, run_opts);
@@ -404,6 +567,13 @@ int main(int argc, char** argv) {
   run->add_option("--can", run_opts.can_bus,
                   "Console CAN bus: socketcan:IFACE | cannelloni:HOST:PORT[:LOCALPORT] | inproc ([can] bus)");
   run->add_option("--can-log", run_opts.can_log, "Write every CAN frame in and out to this candump log ([can] log)");
+  run->add_option("--demo-gateway", run_opts.demo_gateway,
+                  "--demo: cannelloni tunnel a keel-console can join through (cannelloni:HOST:PEERPORT:LOCALPORT, "
+                  "or none)");
+  run->add_option("--scenario", run_opts.scenario_path,
+                  "Scenario (the files keel batch runs) played live on the real clock: its vehicle, initial "
+                  "state, claims, orders and faults at their times; stops at its duration_s unless --duration")
+      ->check(CLI::ExistingFile);
 
   CommonRun batch_opts;
   auto* batch = app.add_subcommand("batch", "Run on the simulated clock, as fast as possible");
@@ -454,8 +624,8 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   if (*run) return cmd_run(run_opts, keel::app::Mode::kLive);
   if (*batch) {
-    if (batch_opts.duration_s <= 0 && batch_opts.scenario_path.empty()) {
-      std::cerr << "keel batch: give --scenario FILE or --duration SECONDS\n";
+    if (batch_opts.duration_s <= 0 && batch_opts.scenario_path.empty() && !batch_opts.demo) {
+      std::cerr << "keel batch: give --scenario FILE, --demo or --duration SECONDS\n";
       return code(ExitCode::kUsage);
     }
     return cmd_run(batch_opts, keel::app::Mode::kBatch);
