@@ -1,0 +1,80 @@
+// What keel-render draws: the own ship, contacts and the periscope's orders at one instant,
+// and the renderer that turns them into a frame (sea, sky, undersea, views, overlays).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dynamics/waves.hpp"
+
+namespace keel::render {
+
+enum class View { kPeriscope, kChase, kPlan };
+enum class ContactType { kSubmarine, kShip, kTorpedo, kMissile };
+
+struct Pose {
+  double north_m = 0, east_m = 0, depth_m = 0;
+  double roll_rad = 0, pitch_rad = 0, heading_rad = 0;
+};
+
+struct Contact {
+  ContactType type = ContactType::kShip;
+  Pose pose;
+  std::vector<std::array<double, 2>> track;  // north, east (oldest first)
+};
+
+struct FrameInput {
+  double t_s = 0;  // simulated time
+  Pose own;
+  std::vector<std::array<double, 2>> own_track;
+  std::vector<Contact> contacts;
+  bool scope_raised = true;
+  double scope_az_deg = 0;  // relative to the bow
+  double scope_el_deg = 0;
+  double zoom = 1.5;        // periscope power: 1.5 (low) or 6 (high)
+};
+
+struct RenderOptions {
+  View view = View::kPeriscope;
+  double bottom_depth_m = 200.0;    // flat ocean bottom
+  double mast_height_m = 17.0;      // raised periscope head above the hull axis
+  double mast_lowered_m = 9.0;      // lowered: the top of the sail
+  double mast_x_m = 8.0;            // forward of the body origin
+  double hull_length_m = 110.0;     // own-ship mesh
+  double hull_diameter_m = 10.0;
+  double plan_range_m = 2000.0;     // plan view: half the height of the picture
+  int carpet_rings = 96;            // polar wave carpet: rings x segments
+  int carpet_segments = 160;
+  double carpet_radius_m = 1500.0;
+  double carpet_taper = 0.6;        // waves fade to flat from this fraction of the radius out
+};
+
+struct FrameStats {
+  size_t triangles = 0;
+  double eye_up_m = 0;        // eye height above the mean sea level (periscope, chase)
+  double eye_above_wave_m = 0;  // above the local wave surface (< 0: washed under)
+  double fov_v_deg = 0;
+  double horizon_dip_deg = 0;  // geometric dip of the horizon below the eye's level
+  double view_heading_deg = 0, view_pitch_deg = 0;
+};
+
+class Renderer {
+ public:
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+  // Compiles the shaders and builds the meshes (needs a current GL 3.3 core context).
+  bool init(const RenderOptions& opt, const dynamics::WaveField& waves, std::string& error);
+  FrameStats draw(const FrameInput& in, int width, int height);
+
+  struct Impl;
+
+ private:
+  Impl* impl_ = nullptr;
+};
+
+}  // namespace keel::render
