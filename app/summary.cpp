@@ -145,6 +145,81 @@ void add_dis(nlohmann::ordered_json& j, Topology& topo) {
 
 }  // namespace
 
+namespace {
+double deg(double rad) { return rad * 180.0 / 3.14159265358979323846; }
+std::string contact_text(uint64_t id) {
+  return std::to_string((id >> 32) & 0xFFFF) + ":" + std::to_string((id >> 16) & 0xFFFF) + ":" +
+         std::to_string(id & 0xFFFF);
+}
+nlohmann::ordered_json solution_json(const kernel::sensors::TmaSolution& s) {
+  return {{"valid", s.valid},
+          {"converged", s.converged},
+          {"tracker", s.tracker},
+          {"contact", contact_text(s.contact)},
+          {"t_s", static_cast<double>(s.t_ns) * 1e-9},
+          {"observations", s.observations},
+          {"span_s", s.span_s},
+          {"north_m", s.north_m},
+          {"east_m", s.east_m},
+          {"range_m", s.range_m},
+          {"range_sigma_m", s.range_sigma_m},
+          {"bearing_deg", deg(s.bearing_rad)},
+          {"course_deg", deg(s.course_rad)},
+          {"course_sigma_deg", deg(s.course_sigma_rad)},
+          {"speed_kn", s.speed_mps * 3600.0 / 1852.0},
+          {"speed_sigma_kn", s.speed_sigma_mps * 3600.0 / 1852.0},
+          {"rms_bearing_residual_deg", deg(s.rms_bearing_residual_rad)}};
+}
+nlohmann::ordered_json sensors_object(Topology& topo, bool history) {
+  namespace se = kernel::sensors;
+  const se::SensorsComponent& s = *topo.sensors();
+  nlohmann::ordered_json j;
+  j["marks"] = s.marks();
+  nlohmann::ordered_json refused = nlohmann::ordered_json::object();
+  for (size_t i = 1; i < se::kSightCount; ++i) refused[std::string(se::kSightReasons[i])] = s.refusals(static_cast<se::Sight>(i));
+  j["mark_refusals"] = refused;
+  j["sonar_bearings"] = s.sonar().bearings();
+  nlohmann::ordered_json trackers = nlohmann::ordered_json::array();
+  for (size_t n = 1; n <= se::kMaxTrackers; ++n) {
+    const se::Tracker* t = s.trackers().number(n);
+    if (t == nullptr) continue;
+    nlohmann::ordered_json tj = {{"number", t->number},
+                                 {"contact", contact_text(t->contact)},
+                                 {"periscope", (t->sources & 2u) != 0},
+                                 {"sonar", (t->sources & 4u) != 0},
+                                 {"observations", t->observations},
+                                 {"first_t_s", static_cast<double>(t->first_t_ns) * 1e-9},
+                                 {"last_t_s", static_cast<double>(t->last_t_ns) * 1e-9},
+                                 {"held", t->held},
+                                 {"signal_excess_db", t->signal_excess_db}};
+    if (history) {
+      nlohmann::ordered_json h = nlohmann::ordered_json::array();
+      for (size_t i = 0; i < t->kept(); ++i) {
+        const se::Observation& o = t->oldest(i);
+        h.push_back({static_cast<double>(o.t_ns) * 1e-9, deg(o.bearing_rad), deg(o.bearing_sigma_rad),
+                     o.has_range() ? nlohmann::ordered_json(o.range_m) : nlohmann::ordered_json(nullptr),
+                     o.range_sigma_m, o.source == se::Source::kPeriscope ? "periscope" : "sonar", o.own_north_m,
+                     o.own_east_m});
+      }
+      tj["history_columns"] = {"t_s", "bearing_deg", "bearing_sigma_deg", "range_m", "range_sigma_m", "source",
+                               "own_north_m", "own_east_m"};
+      tj["history"] = h;
+    }
+    trackers.push_back(tj);
+  }
+  j["trackers"] = trackers;
+  j["solution"] = solution_json(s.solution());
+  j["solutions_sent"] = s.sent_count();
+  if (s.sent_count() > 0) j["sent"] = solution_json(s.sent_solution());
+  return j;
+}
+}  // namespace
+
+std::string sensors_json(Topology& topo, bool history) {
+  if (topo.sensors() == nullptr) return "{}";
+  return sensors_object(topo, history).dump();
+}
+
 std::string summary_json(Topology& topo) {
   const auto& k = topo.kernel();
   nlohmann::ordered_json j;
@@ -292,6 +367,7 @@ std::string summary_json(Topology& topo) {
     }
     j["can"] = c;
   }
+  if (topo.sensors() != nullptr) j["sensors"] = sensors_object(topo, false);
   if (auto* dds = topo.dds()) {
     const auto s = dds->stats();
     nlohmann::ordered_json d;

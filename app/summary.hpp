@@ -32,6 +32,9 @@ class StatusPrinter {
 // allocs_after_freeze, inputs, rejected {reason: count}, state_hash, and the fields
 // later parts add. Names are stable (other tools parse them).
 std::string summary_json(Topology& topo);
+// The sensors' figures as JSON (the summary's `sensors`); with `history`, every kept
+// observation of every tracker (keel batch --sensors-out FILE, read by tools/tma-plot).
+std::string sensors_json(Topology& topo, bool history);
 
 // One status line (also used for the final line so it matches the summary).
 std::string status_line(const kernel::StatusSnapshot& s);

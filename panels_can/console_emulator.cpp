@@ -235,6 +235,22 @@ void ConsoleEmulator::on_frame(const hal::CanFrame& f, int64_t now_ms) noexcept 
       v.marks = static_cast<uint32_t>(get_raw(f.payload(), m->signals[s::marks]));
       break;
     }
+    case dbc::kMsTracker: {
+      namespace s = dbc::MsTracker;
+      const uint8_t n = u8(s::tracker);
+      if (n >= 1 && n <= v.trackers.size()) {
+        auto& t = v.trackers[n - 1];
+        t.seen = true;
+        t.held = u8(s::held) != 0;
+        t.from_periscope = u8(s::from_periscope) != 0;
+        t.from_sonar = u8(s::from_sonar) != 0;
+        t.bearing_deg = sig(f, *m, s::bearing_deg);
+        t.signal_excess_db = sig(f, *m, s::signal_excess_db);
+        t.observations = static_cast<uint32_t>(get_raw(f.payload(), m->signals[s::observations]));
+        t.age_s = sig(f, *m, s::age_s);
+      }
+      break;
+    }
     case dbc::kMsSolution: {
       namespace s = dbc::MsSolution;
       v.solution_tracker = u8(s::solution_tracker);

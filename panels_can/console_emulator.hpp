@@ -54,6 +54,13 @@ struct MasterView {
   bool solution_valid = false, solution_converged = false;
   double solution_range_m = 0, solution_range_sigma_m = 0, solution_course_deg = 0, solution_speed_kn = 0,
          solution_course_sigma_deg = 0;
+  // MsTracker: one row per tracker number (index = number - 1).
+  struct TrackerRow {
+    bool seen = false, held = false, from_periscope = false, from_sonar = false;
+    double bearing_deg = 0, signal_excess_db = 0, age_s = 0;
+    uint32_t observations = 0;
+  };
+  std::array<TrackerRow, 16> trackers{};
   std::array<uint8_t, 3> holder{kHolderNone, kHolderNone, kHolderNone};
   bool alarm_console_lost = false, alarm_inputs_refused = false, alarm_autohelm = false;
   bool alarm_bench_mode = false, alarm_no_keys = false;
@@ -127,7 +134,7 @@ class ConsoleEmulator {
   kernel::crew::Signer* signer_;
   std::array<double, kernel::kFieldCount> value_{};
   std::array<int64_t, kernel::kFieldCount> release_at_ms_{};  // momentary controls
-  std::array<Outgoing, 8> out_{};
+  std::array<Outgoing, 16> out_{};
   size_t out_count_ = 0;
   std::array<std::pair<uint8_t, uint8_t>, 8> requests_{};  // (role, request)
   size_t request_count_ = 0;

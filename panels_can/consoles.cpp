@@ -324,6 +324,20 @@ size_t CanMasterOut::encode_master(const crew::MasterState& ms, std::span<hal::C
     put(b, s::solution_course_sigma_deg, ok ? std::clamp(so.course_sigma_deg, 0.0, 127.0) : 0.0);
     emit_frame(b);
   }
+  for (const auto& tr : ms.sensors.trackers) {
+    if (tr.number == 0) continue;
+    ConsoleFrameBuilder b(dbc::kMessages[dbc::kMsTracker], 0);
+    namespace s = dbc::MsTracker;
+    put(b, s::tracker, tr.number);
+    put(b, s::held, tr.held);
+    put(b, s::from_periscope, (tr.sources & 2u) != 0 ? 1 : 0);
+    put(b, s::from_sonar, (tr.sources & 4u) != 0 ? 1 : 0);
+    put(b, s::bearing_deg, wrap360(tr.bearing_deg));
+    put(b, s::signal_excess_db, std::clamp(tr.signal_excess_db, -51.2, 51.1));
+    put(b, s::observations, static_cast<double>(std::min<uint32_t>(tr.observations, 65535)));
+    put(b, s::age_s, std::clamp(static_cast<double>(ms.t_sample_ns - tr.last_t_ns) * 1e-9, 0.0, 6553.5));
+    emit_frame(b);
+  }
   {
     ConsoleFrameBuilder b(dbc::kMessages[dbc::kMsWeapons], 0);
     namespace s = dbc::MsWeapons;
@@ -389,7 +403,7 @@ void CanMasterOut::emit(const kernel::TickContext& ctx) noexcept {
   last_generation_ = gen;
   last_bus_state_ = shown;
   last_master_ns_ = t;
-  std::array<hal::CanFrame, 16 + crew::kMaxStations + 1> frames{};
+  std::array<hal::CanFrame, 24 + crew::kMaxStations + 1> frames{};
   const size_t n = encode_master(arbiter_.last_master(), frames);
   for (size_t i = 0; i < n; ++i) {
     if (tx_->transmit(frames[i])) {

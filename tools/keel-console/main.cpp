@@ -14,7 +14,8 @@
 // rudder, Up/Down stern planes, PgUp/PgDn fairwater planes, +/- engine order telegraph,
 // [ ] shaft rpm, 0 centre the planes and rudder. OOD: Left/Right ordered course, Up/Down
 // ordered depth, +/- ordered speed, f/a forward/aft vents, b blow, h autohelm, p raise/
-// lower the periscope, [ ] azimuth, PgUp/PgDn elevation, m mark. Weapons: t tube,
+// lower the periscope, [ ] azimuth, PgUp/PgDn elevation, z zoom, m mark, t TMA tracker,
+// s send the solution to fire control. Weapons: t tube,
 // Left/Right torpedo course, Up/Down torpedo depth, +/- torpedo speed, f fire,
 // y Tomahawk mission, l Tomahawk launch, [ ] Harpoon bearing, h Harpoon launch.
 //
@@ -285,19 +286,45 @@ void draw_ood(App& a, int y, int x, int w, bool focus) {
   mvprintw(y + 7, x + 2, "Vent fwd [%s]  Vent aft [%s]  Blow [%s]", e.value(Field::kMbtVentFwd) != 0 ? "OPEN" : "shut",
            e.value(Field::kMbtVentAft) != 0 ? "OPEN" : "shut", e.value(Field::kBlow) != 0 ? "BLOW" : " -- ");
   mvprintw(y + 8, x + 2, "Autohelm [%s]", e.value(Field::kAutohelm) != 0 ? "ENGAGED" : "off");
-  mvprintw(y + 10, x + 2, "PERISCOPE [%s]", e.value(Field::kPeriscope) != 0 ? "RAISED" : "lowered");
-  mvprintw(y + 11, x + 2, "Azimuth   %6.1f deg  Elevation %+5.1f deg", e.value(Field::kPeriscopeAzimuthDeg),
-           e.value(Field::kPeriscopeElevationDeg));
-  mvprintw(y + 12, x + 2, "Bearing   %6.1f deg T", m.true_bearing_deg);
-  if (m.mark_range_valid) {
-    mvprintw(y + 13, x + 2, "Range     %6.0f m", m.mark_range_m);
+  static constexpr const char* kMast[] = {"lowered", "RAISING", "RAISED", "LOWERING"};
+  static constexpr const char* kRefusal[] = {"", "mast not raised", "head under", "outside the field",
+                                             "hidden by the sea", "beyond the horizon", "beyond visibility"};
+  mvprintw(y + 9, x + 2, "SCOPE %-8s %s  az %5.1f R %5.1f T  el %+5.1f", kMast[m.mast & 3u],
+           e.value(Field::kPeriscopeZoom) != 0 ? "6x " : "1.5x", e.value(Field::kPeriscopeAzimuthDeg),
+           m.true_bearing_deg, e.value(Field::kPeriscopeElevationDeg));
+  const double hm = e.value(Field::kStadimeterHeightM);
+  if (m.marks > 0) {
+    mvprintw(y + 10, x + 2, "MARK %s T%-2u B %5.1f+-%.2f  R %s", e.value(Field::kPeriscopeMark) != 0 ? "*" : " ",
+             m.mark_tracker, m.mark_bearing_deg, m.mark_bearing_sigma_deg,
+             m.mark_range_valid ? (std::to_string(static_cast<int>(m.mark_range_m)) + "+-" +
+                                   std::to_string(static_cast<int>(m.mark_range_sigma_m)) + " m").c_str()
+                                : "----");
   } else {
-    mvprintw(y + 13, x + 2, "Range     ---- (no contact marked)");
+    mvprintw(y + 10, x + 2, "MARK %s (none)", e.value(Field::kPeriscopeMark) != 0 ? "*" : " ");
   }
-  mvprintw(y + 14, x + 2, "Mark %s", e.value(Field::kPeriscopeMark) != 0 ? "[MARK]" : "[ ]");
+  mvprintw(y + 11, x + 2, "%s%s%s%s  H %s  %u in view", m.alarm_mast_too_fast ? "MAST TOO FAST " : "",
+           m.alarm_head_under ? "HEAD UNDER " : "", m.last_refusal != 0 ? "refused: " : "",
+           m.last_refusal < 7 ? kRefusal[m.last_refusal] : "?",
+           hm > 0 ? (std::to_string(static_cast<int>(hm)) + " m").c_str() : "table", m.in_view);
+  int row = 0;
+  for (size_t i = 0; i < m.trackers.size() && row < 4; ++i) {
+    const auto& tr = m.trackers[i];
+    if (!tr.seen || tr.age_s > 60) continue;
+    mvprintw(y + 12 + row / 2, x + 2 + (row % 2) * 24, "T%-2zu %5.1f %+5.1fdB %s%s", i + 1, tr.bearing_deg,
+             tr.signal_excess_db, tr.from_sonar ? "S" : "-", tr.from_periscope ? "P" : "-");
+    ++row;
+  }
+  if (row == 0) mvprintw(y + 12, x + 2, "TRACKERS (none)");
+  if (m.solution_valid) {
+    mvprintw(y + 14, x + 2, "TMA T%-2u R %5.2f+-%.2f km C %05.1f+-%.0f S %4.1f kn %s", m.solution_tracker,
+             m.solution_range_m / 1000, m.solution_range_sigma_m / 1000, m.solution_course_deg,
+             m.solution_course_sigma_deg, m.solution_speed_kn, m.solution_converged ? "OK" : "--");
+  } else {
+    mvprintw(y + 14, x + 2, "TMA T%-2u (no solution yet)", m.solution_tracker);
+  }
   mvprintw(y + 16, x + 2, "<-/-> course Up/Dn depth +/- speed f/a vents");
-  mvprintw(y + 17, x + 2, "b blow h autohelm p scope [ ] az PgUp/Dn el");
-  mvprintw(y + 18, x + 2, "m mark  c claim  r release");
+  mvprintw(y + 17, x + 2, "b blow h autohelm p scope [ ] az PgUp/Dn el z zoom");
+  mvprintw(y + 18, x + 2, "m mark t tracker s send c claim r release");
 }
 
 void draw_weapons(App& a, int y, int x, int w, bool focus) {
@@ -422,6 +449,9 @@ bool handle_key(App& a, int ch, int64_t t) {
       case KEY_PPAGE: e.nudge(Field::kPeriscopeElevationDeg, 1); break;
       case KEY_NPAGE: e.nudge(Field::kPeriscopeElevationDeg, -1); break;
       case 'm': e.press(Field::kPeriscopeMark, t); break;
+      case 'z': e.toggle(Field::kPeriscopeZoom); break;
+      case 't': e.set(Field::kTmaTracker, std::fmod(e.value(Field::kTmaTracker) + 1, 17.0)); break;
+      case 's': e.press(Field::kSolutionSend, t); break;
       default: break;
     }
   } else {

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -48,6 +49,7 @@ struct CommonRun {
   std::string vehicle_path;  // --vehicle FILE: [vehicle] file
   std::string scenario_path;  // batch --scenario FILE
   std::string csv_path;       // batch --out run.csv
+  std::string sensors_path;   // batch --sensors-out sensors.json (trackers with their observations)
   std::string can_bus;     // --can SPEC
   std::string can_log;     // --can-log FILE
   std::string can_replay;  // --can-replay FILE
@@ -175,7 +177,7 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
 }
 
 // `note`: printed on stderr just before the summary.
-int finish(keel::app::Topology& topo, ExitCode rc_ok, const std::string& note = "") {
+int finish(keel::app::Topology& topo, ExitCode rc_ok, const std::string& note = "", const std::string& sensors_path = "") {
   ExitCode rc = rc_ok;
   std::string log_error;
   if (auto* csv = topo.csv()) {
@@ -194,6 +196,14 @@ int finish(keel::app::Topology& topo, ExitCode rc_ok, const std::string& note = 
     }
   }
   if (!note.empty()) std::cerr << note;
+  if (!sensors_path.empty()) {
+    std::ofstream f(sensors_path);
+    f << keel::app::sensors_json(topo, true) << '\n';
+    if (!f) {
+      std::cerr << "keel: " << sensors_path << ": cannot write the sensors file\n";
+      rc = ExitCode::kRuntimeFault;
+    }
+  }
   std::cout << keel::app::summary_json(topo) << std::endl;
   return code(rc);
 }
@@ -439,7 +449,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
     note = "keel: input log " + o.log_path + "\nkeel: replay it with: keel replay " + o.log_path +
            "   (gives the same state_hash)\n";
   }
-  return finish(*topo, ExitCode::kOk, note);
+  return finish(*topo, ExitCode::kOk, note, o.sensors_path);
 }
 
 int cmd_replay(const std::string& path, bool quiet) {
@@ -645,6 +655,8 @@ int main(int argc, char** argv) {
                     "Scenario (TOML: vehicle, duration_s, rate_hz, [initial], [[orders]])")
       ->check(CLI::ExistingFile);
   batch->add_option("--out", batch_opts.csv_path, "Write own-ship state as CSV here (a header row, then one row per output interval)");
+  batch->add_option("--sensors-out", batch_opts.sensors_path,
+                    "Write the sensors' trackers with every kept observation and the solution here (JSON; tools/tma-plot reads it)");
 
   std::string replay_path;
   bool replay_quiet = false;
