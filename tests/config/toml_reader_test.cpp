@@ -54,7 +54,7 @@ TEST(TomlReader, EveryProblemIsReportedWithFileLineAndKey) {
   (void)hull->number("missing_one", 0, 1);
   hull->finish();
   CHECK_EQUAL(5u, diag.lines().size());
-  CHECK_TEXT(has_line(diag, "bad.toml:2: hull.L: wrong unit \"kg\" (allowed: m, ft, in)"), diag.text().c_str());
+  CHECK_TEXT(has_line(diag, "bad.toml:2: hull.L: wrong unit \"kg\" (allowed: m, ft, in, km, nmi)"), diag.text().c_str());
   CHECK_TEXT(has_line(diag, "bad.toml:3: hull.H: missing source"), diag.text().c_str());
   CHECK_TEXT(has_line(diag, "bad.toml:4: hull.rate_hz: 5000 is out of range, allowed 10 .. 1000"), diag.text().c_str());
   CHECK_TEXT(has_line(diag, "bad.toml:1: hull.missing_one: missing"), diag.text().c_str());

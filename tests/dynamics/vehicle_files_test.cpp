@@ -136,7 +136,7 @@ TEST(VehicleLoader, RejectsUnknownMissingWrongUnitNonFiniteAndImpossible) {
   check_contains(e, "appendix.HH: unknown key");
   check_contains(e, "appendix.H: missing");
   e = load_error(base, "L = { value = 360.0, unit = \"ft\"", "L = { value = 360.0, unit = \"lb\"");
-  check_contains(e, "appendix.L: wrong unit \"lb\" (allowed: m, ft, in)");
+  check_contains(e, "appendix.L: wrong unit \"lb\" (allowed: m, ft, in, km, nmi)");
   e = load_error(base, "L = { value = 360.0,", "L = { value = nan,");
   check_contains(e, "appendix.L:");
   e = load_error(base, "Weight = { value = 13800000.0,", "Weight = { value = -1.0,");
