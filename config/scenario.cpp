@@ -79,6 +79,7 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
     sc.orders.push_back(std::move(ord));
   }
   kernel::crew::read_claims_and_faults(root, sc.crew);
+  read_scenario_checks(root, file, sc.duration_s, sc.checks);
   root.finish();
   std::stable_sort(sc.orders.begin(), sc.orders.end(),
                    [](const ScenarioOrder& a, const ScenarioOrder& b) { return a.t_s < b.t_s; });

@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "config/scenario_expect.hpp"
 #include "config/toml_reader.hpp"
 #include "kernel/control_fields.hpp"
 #include "kernel/crew/scenario_crew.hpp"
@@ -52,6 +53,7 @@ struct Scenario {
   std::vector<std::pair<std::string, double>> sea;      // [sea] key, value (state, seed integers)
   std::vector<ScenarioOrder> orders;                    // sorted by t_s (stable)
   kernel::crew::ScenarioCrew crew;                      // [[claims]], [[faults]] (crew's)
+  ScenarioChecks checks;                                // [[expect]], [[reference]] (keel batch --check)
 };
 
 inline constexpr const char* kInitialKeys[] = {"north_m",   "east_m",      "depth_m",   "roll_deg",

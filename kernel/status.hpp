@@ -22,6 +22,7 @@ enum class ExitCode : int {
   kUsage = 2,             // bad command line
   kBadConfiguration = 3,  // a configuration, scenario or log file is wrong
   kRuntimeFault = 4,      // something failed while running (I/O, replay divergence)
+  kCheckFailed = 5,       // keel batch --check: a scenario's expectations were not met
 };
 
 }  // namespace keel

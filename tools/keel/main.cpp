@@ -10,6 +10,7 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cerrno>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include <filesystem>
 
 #include "app/run_config.hpp"
+#include "app/scenario_check.hpp"
 #include "app/summary.hpp"
 #include "app/topology.hpp"
 #include "net/dis/config.hpp"
@@ -57,6 +59,7 @@ struct CommonRun {
   int sea_state = -1;      // --sea-state N: [sea] state
   int64_t sea_seed = -1;   // --sea-seed N: [sea] seed
   double wind_from_deg = -1;  // --wind-from DEG: [sea] wind_from_deg
+  bool check = false;      // batch --check: judge the scenario's [[expect]] entries
 };
 
 // A TOML basic string for `s`.
@@ -174,8 +177,14 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   return 0;
 }
 
-// `note`: printed on stderr just before the summary.
-int finish(keel::app::Topology& topo, ExitCode rc_ok, const std::string& note = "") {
+// `note`: printed on stderr just before the summary. `check`: batch --check's scenario and
+// CSV (its table goes to stdout before the summary; a failure exits kCheckFailed).
+struct CheckJob {
+  const keel::config::Scenario* scenario = nullptr;
+  std::string csv_path;
+  bool remove_csv = false;
+};
+int finish(keel::app::Topology& topo, ExitCode rc_ok, const std::string& note = "", const CheckJob& check = {}) {
   ExitCode rc = rc_ok;
   std::string log_error;
   if (auto* csv = topo.csv()) {
@@ -193,8 +202,18 @@ int finish(keel::app::Topology& topo, ExitCode rc_ok, const std::string& note = 
       std::cerr << "keel: " << log_error << '\n';
     }
   }
+  std::string summary = keel::app::summary_json(topo);
+  if (check.scenario && rc == ExitCode::kOk) {
+    const auto result = keel::app::check_scenario(*check.scenario, check.csv_path, summary);
+    std::cout << keel::app::format_check_table(*check.scenario, result);
+    auto j = nlohmann::ordered_json::parse(summary);
+    j["check"] = {{"checks", result.rows.size()}, {"failed", result.failed}, {"error", result.error}};
+    summary = j.dump();
+    if (result.failed > 0 || !result.error.empty()) rc = ExitCode::kCheckFailed;
+  }
+  if (check.remove_csv) std::remove(check.csv_path.c_str());
   if (!note.empty()) std::cerr << note;
-  std::cout << keel::app::summary_json(topo) << std::endl;
+  std::cout << summary << std::endl;
   return code(rc);
 }
 
@@ -390,6 +409,42 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
       o.duration_s = keel::panels_can::demo_script().back().t_s;
     }
   }
+  CheckJob check;
+  if (o.check) {
+    if (!scenario) {
+      std::cerr << "keel batch: --check needs --scenario FILE (its [[expect]] entries)\n";
+      return code(ExitCode::kUsage);
+    }
+    if (scenario->checks.empty()) {
+      std::cerr << scenario->file << ": no [[expect]] or [[reference]] entries to check\n";
+      return code(ExitCode::kBadConfiguration);
+    }
+    const auto cols = keel::app::csv_columns();
+    for (const auto& e : scenario->checks.expects) {
+      if (!e.field.empty() && std::find(cols.begin(), cols.end(), e.field) == cols.end()) {
+        std::string allowed;
+        for (const auto& c : cols) allowed += (allowed.empty() ? "" : ", ") + c;
+        diag.error(scenario->file, e.line, "expect.field", "'" + e.field + "' is not a CSV column (allowed: " + allowed + ")");
+      }
+    }
+    if (!diag.ok()) {
+      std::cerr << diag.text() << '\n';
+      return code(ExitCode::kBadConfiguration);
+    }
+    check.scenario = &*scenario;
+    if (o.csv_path.empty()) {
+      char tmpl[] = "/tmp/keel-check-XXXXXX.csv";
+      const int fd = ::mkstemps(tmpl, 4);
+      if (fd < 0) {
+        std::cerr << "keel batch --check: cannot create a temporary CSV in /tmp: " << std::strerror(errno) << '\n';
+        return code(ExitCode::kRuntimeFault);
+      }
+      ::close(fd);
+      o.csv_path = tmpl;
+      check.remove_csv = true;
+    }
+    check.csv_path = o.csv_path;
+  }
   auto text = effective_config(o, diag, scenario_over);
   keel::app::RunConfig cfg;
   if (text) cfg = keel::app::read_run_config(*text, o.config_path.empty() ? "embedded default" : o.config_path, files, diag);
@@ -420,7 +475,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
     std::cerr << "keel: dds on domain " << dds->config().domain_id << " ("
               << keel::net::dds::config_source() << ")\n";
   }
-  if (o.demo) print_demo_banner(o, *topo);
+  if (o.demo && mode == keel::app::Mode::kLive) print_demo_banner(o, *topo);
   if (mode == keel::app::Mode::kLive && !o.demo && !scenario && o.config_path.empty() && o.can_bus.empty() &&
       o.can_replay.empty() && !o.quiet) {
     std::cerr << "keel: the embedded default with nothing driving the boat; for the crew demo run "
@@ -435,11 +490,11 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   run_topology(*topo, o, mode == keel::app::Mode::kLive && !o.no_realtime,
                mode == keel::app::Mode::kBatch ? opt.max_ticks : 0);
   std::string note;
-  if (o.demo && !o.log_path.empty()) {
+  if (o.demo && mode == keel::app::Mode::kLive && !o.log_path.empty()) {
     note = "keel: input log " + o.log_path + "\nkeel: replay it with: keel replay " + o.log_path +
            "   (gives the same state_hash)\n";
   }
-  return finish(*topo, ExitCode::kOk, note);
+  return finish(*topo, ExitCode::kOk, note, check);
 }
 
 int cmd_replay(const std::string& path, bool quiet) {
@@ -588,7 +643,7 @@ int cmd_keygen(const std::string& path, const std::vector<std::string>& stations
 int main(int argc, char** argv) {
   CLI::App app{"Keel: a deterministic real-time submarine simulation kernel"};
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 ok, 2 usage, 3 bad configuration, 4 runtime fault.");
+  app.footer("Exit codes: 0 ok, 2 usage, 3 bad configuration, 4 runtime fault, 5 a --check failed.");
 
   CommonRun run_opts;
   auto add_common = [](CLI::App* sub, CommonRun& o) {
@@ -644,6 +699,9 @@ int main(int argc, char** argv) {
   batch->add_option("--scenario", batch_opts.scenario_path,
                     "Scenario (TOML: vehicle, duration_s, rate_hz, [initial], [[orders]])")
       ->check(CLI::ExistingFile);
+  batch->add_flag("--check", batch_opts.check,
+                  "Judge the scenario's [[expect]]/[[reference]] entries: print expected, got and difference; "
+                  "exit 5 when one fails");
   batch->add_option("--out", batch_opts.csv_path, "Write own-ship state as CSV here (a header row, then one row per output interval)");
 
   std::string replay_path;
