@@ -4,6 +4,9 @@
 #   make test       build and run every test; last line "N passed, N failed"
 #   make SAN=1 test the same under ASan + UBSan (in build/san)
 #   make SAN=thread test-unit   the unit suites under ThreadSanitizer (in build/tsan)
+#   make SAN=clang test-unit    the unit suites built by clang under ASan + UBSan with
+#                   float-cast-overflow (in build/clang-san)
+#   make test-under-load  make test three times with two CPU hogs running (tools/test/under_load.sh)
 #   make bench      benchmarks (ratios against a baseline measured in the same run)
 #   make deps       install missing Debian packages
 # Modules are discovered: every .cpp/.c under a module folder goes into libkeel.a,
@@ -27,6 +30,8 @@ ifeq ($(SAN),1)
 BUILD ?= build/san
 else ifeq ($(SAN),thread)
 BUILD ?= build/tsan
+else ifeq ($(SAN),clang)
+BUILD ?= build/clang-san
 else
 BUILD ?= build
 endif
@@ -38,6 +43,11 @@ MODULES := kernel hal dynamics net panels_can config app
 
 CXX ?= g++
 CC ?= gcc
+ifeq ($(SAN),clang)
+# Clang from Debian (clang, libclang-rt-14-dev), through ccache when the caller uses it.
+override CXX := $(if $(findstring ccache,$(CXX)),ccache )clang++
+override CC := $(if $(findstring ccache,$(CC)),ccache )clang
+endif
 WARN := -Wall -Wextra -Werror -pedantic -Wconversion -Wsign-conversion -Wdouble-promotion \
         -Wshadow -Wundef -Wcast-align
 OPT ?= -O2
@@ -62,6 +72,16 @@ CXXFLAGS += $(SANFLAGS) -DKEEL_SAN=1 -Wno-maybe-uninitialized -Wno-tsan
 CFLAGS += $(SANFLAGS)
 LDFLAGS += $(SANFLAGS)
 export TSAN_OPTIONS ?= suppressions=$(CURDIR)/tools/test/tsan.supp halt_on_error=0 exitcode=66
+else ifeq ($(SAN),clang)
+# Clang's ASan + UBSan (in build/clang-san), with the checks GCC lacks: float-cast-overflow
+# (a double outside an integer's range converted to it: undefined behaviour, e.g. an absurd
+# angle wrapped through an integer). Every report aborts the test (no recovery).
+SANFLAGS := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all \
+  -fno-omit-frame-pointer
+CXXFLAGS += $(SANFLAGS) -DKEEL_SAN=1
+CFLAGS += $(SANFLAGS)
+LDFLAGS += $(SANFLAGS)
+export UBSAN_OPTIONS ?= print_stacktrace=1 halt_on_error=1
 endif
 
 # Extra objects (generated code) and libraries that fragments add.
@@ -84,7 +104,7 @@ TEST_SUPPORT_OBJS := $(patsubst %,$(OBJ)/%.o,$(call find_srcs,tests/support))
 
 ALL_LDLIBS = $(EXTRA_LDLIBS) $(LDLIBS)
 
-.PHONY: all deps run test test-unit bench clean format lint
+.PHONY: all deps run test test-unit test-under-load bench clean format lint
 all: $(TOOL_BINS) $(TEST_BINS)
 
 deps:
@@ -136,6 +156,12 @@ test: deps
 # Unit suites only (no VM, no external tools): fast inner loop.
 test-unit: all
 	@KEEL_TEST_UNIT_ONLY=1 tools/test/run_all.sh $(BIN)
+
+# The suite with CPU hogs running (KEEL_LOAD_HOGS=2, KEEL_LOAD_REPEAT=3): nothing may
+# depend on the machine being idle.
+test-under-load: deps
+	@$(MAKE) --no-print-directory all
+	@tools/test/under_load.sh $(BIN)
 
 bench: deps
 	@$(MAKE) --no-print-directory all

@@ -2,9 +2,10 @@
 # The keel CLI end to end: exit codes, error lines, status line, summary, replay, signals.
 set -u
 keel=${KEEL_BIN:?}/keel
-tmp=$(mktemp -d /tmp/keel-cli.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 46
+tmp=$(mktemp -d /tmp/keel-cli.XXXXXX)
+at_exit 'rm -rf "$tmp"'
 json() { /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read().strip().splitlines()[-1]); print($1)"; }
 
 # --help everywhere
@@ -90,4 +91,6 @@ if [[ $(id -u) -eq 0 ]] && command -v setpriv >/dev/null; then
   check "unprivileged run prints exactly one real-time warning" test "$(grep -c 'real-time set-up not permitted' "$tmp/err")" -eq 1
   check "the warning names what was refused" grep -q "SCHED_FIFO priority 50: Operation not permitted" "$tmp/err"
   check "the summary reports fifo=false" test "$(json 'd["realtime"]["fifo"]' <"$tmp/out")" = False
+else
+  for _ in 1 2 3 4; do skip "the unprivileged real-time checks need root and setpriv"; done
 fi

@@ -6,6 +6,7 @@
 # Runs in its own network namespace via tests/net/dds_lib.sh (loopback-only DDS).
 source "$(dirname "$0")/../net/dds_lib.sh"
 dds_enter_netns "$@"
+plan 6
 T=$(dds_tmp)
 
 "$KEEL_BIN/keel" keygen "$T/keys.toml" --station 1:helm-a --station 2:helm-b >/dev/null
@@ -25,7 +26,7 @@ wait "$kp"
 check "keel run exits 0" test $? -eq 0
 "$KEEL_BIN/keel" replay --quiet "$T/run.keellog" >"$T/replay.json" 2>"$T/replay.err"
 check "keel replay of the live run exits 0 (rc=$?)" test $? -eq 0
-/usr/bin/python3 - "$T/run.json" "$T/replay.json" <<'PY'
+tap_run /usr/bin/python3 - "$T/run.json" "$T/replay.json" <<'PY'
 import json, sys
 a = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
 b = json.loads(open(sys.argv[2]).read().strip().splitlines()[-1])

@@ -3,19 +3,21 @@
 # from the JSON summary (crew object, rejected counts) and the CSV, plus `keel replay` of
 # the helm race. Keys are generated here, in a temporary directory (keel keygen).
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 28
 root=${KEEL_ROOT:?}
 keel=${KEEL_BIN:?}/keel
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 cd "$tmp"
 
 keys=$tmp/crew-keys.toml
 if "$keel" keygen "$keys" --station 1:helm-console --station 2:ood-panel --station 3:weapons-console >/dev/null; then
-  echo "ok - keel keygen writes a key file for stations 1, 2, 3"
+  ok "keel keygen writes a key file for stations 1, 2, 3"
 else
-  echo "not ok - keel keygen failed"
+  nok "keel keygen failed"
 fi
-[[ $(stat -c %a "$keys") == 600 ]] && echo "ok - key file mode is 0600" || echo "not ok - key file mode $(stat -c %a "$keys")"
+[[ $(stat -c %a "$keys") == 600 ]] && ok "key file mode is 0600" || nok "key file mode $(stat -c %a "$keys")"
 
 batch() {  # NAME [extra args]
   local name=$1
@@ -24,7 +26,7 @@ batch() {  # NAME [extra args]
     --quiet "$@" >"$tmp/$name.json" 2>"$tmp/$name.err"
 }
 judge() {  # NAME WHAT PYTHON-EXPR over rows r (CSV), summary d, crew c; returns (ok, detail)
-  /usr/bin/python3 - "$tmp/$1.csv" "$tmp/$1.json" "$2" "$3" <<'PY'
+  tap_run /usr/bin/python3 - "$tmp/$1.csv" "$tmp/$1.json" "$2" "$3" <<'PY'
 import csv, json, math, sys
 try:
     rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(open(sys.argv[1]))]
@@ -46,10 +48,10 @@ PY
 }
 run() {  # NAME: batch it, report the exit
   if batch "$@"; then
-    echo "ok - keel batch $1 exits 0"
+    ok "keel batch $1 exits 0"
     return 0
   fi
-  echo "not ok - keel batch $1: $(head -c 600 "$tmp/$1.err")"
+  nok "keel batch $1: $(head -c 600 "$tmp/$1.err")"
   return 1
 }
 
@@ -68,11 +70,11 @@ if run crew_helm_race --log "$tmp/race.keellog"; then
   judge crew_helm_race "the lower station id wins the helm; the other is refused naming the holder" \
     '(c["holders"]["helmsman"] == 1 and rej.get("crew.role_held") == 1 and rej.get("crew.not_holder") == 1 and c["controls"]["rudder_deg"] == 5, "holders %s rejected %s rudder %s" % (c["holders"], rej, c["controls"]["rudder_deg"]))'
   if "$keel" replay "$tmp/race.keellog" --quiet >"$tmp/race-replay.json" 2>"$tmp/race-replay.err"; then
-    echo "ok - keel replay of the helm race exits 0"
+    ok "keel replay of the helm race exits 0"
   else
-    echo "not ok - keel replay of the helm race: $(head -c 400 "$tmp/race-replay.err")"
+    nok "keel replay of the helm race: $(head -c 400 "$tmp/race-replay.err")"
   fi
-  /usr/bin/python3 - "$tmp/crew_helm_race.json" "$tmp/race-replay.json" <<'PY'
+  tap_run /usr/bin/python3 - "$tmp/crew_helm_race.json" "$tmp/race-replay.json" <<'PY'
 import json, sys
 a = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
 b = json.loads(open(sys.argv[2]).read().strip().splitlines()[-1])
@@ -83,7 +85,7 @@ print(("ok - " if same and not b.get("replay_diverged", True) else "not ok - ") 
 PY
   # A second live batch run gives the same hash (inputs are the same bytes).
   batch crew_helm_race
-  /usr/bin/python3 -c "import json,sys; print('ok - a second batch run of the race has the same state_hash' if json.loads(open('$tmp/crew_helm_race.json').read().strip().splitlines()[-1])['state_hash'] == json.loads(open('$tmp/race-replay.json').read().strip().splitlines()[-1])['state_hash'] else 'not ok - a second batch run of the race differs')"
+  tap_run /usr/bin/python3 -c "import json,sys; print('ok - a second batch run of the race has the same state_hash' if json.loads(open('$tmp/crew_helm_race.json').read().strip().splitlines()[-1])['state_hash'] == json.loads(open('$tmp/race-replay.json').read().strip().splitlines()[-1])['state_hash'] else 'not ok - a second batch run of the race differs')"
 fi
 
 # 3. A forged MAC, a replayed frame and an unknown station are each refused and counted.
@@ -123,10 +125,10 @@ if run crew_auth_refusals --crew-bench-mode; then
   judge crew_auth_refusals "--crew-bench-mode is shown in the summary and alarms; MACs are not checked" \
     '(c["bench_mode"] and "bench_mode" in c["alarms"] and "crew.bad_mac" not in rej, "bench_mode %s alarms %s rejected %s" % (c["bench_mode"], c["alarms"], rej))'
 fi
-grep -q "BENCH MODE" "$tmp/crew_auth_refusals.err" && echo "ok - bench mode is announced on stderr" || echo "not ok - bench mode not announced"
+grep -q "BENCH MODE" "$tmp/crew_auth_refusals.err" && ok "bench mode is announced on stderr" || nok "bench mode not announced"
 
 # 8. A scenario naming a station without a key is a configuration error naming it.
 "$keel" batch --scenario "$root/config/scenarios/crew_weapons_rudder.toml" --quiet --crew-keys "$tmp/none.toml" \
   >/dev/null 2>"$tmp/nokey.err"; rc=$?
-[[ $rc -eq 3 ]] && grep -q "station 3 has no key" "$tmp/nokey.err" && echo "ok - a station without a key: exit 3 naming station 3" \
-  || echo "not ok - station without a key: exit $rc: $(head -c 300 "$tmp/nokey.err")"
+[[ $rc -eq 3 ]] && grep -q "station 3 has no key" "$tmp/nokey.err" && ok "a station without a key: exit 3 naming station 3" \
+  || nok "station without a key: exit $rc: $(head -c 300 "$tmp/nokey.err")"

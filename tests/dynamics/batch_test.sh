@@ -2,10 +2,13 @@
 # Issue 3 acceptance through `keel batch --scenario ... --out run.csv`, judged from the CSV
 # and the JSON summary (python3 stdlib only).
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+vehicle_files=("${KEEL_ROOT:?}"/config/vehicles/*.toml)
+plan $((26 + ${#vehicle_files[@]}))
 root=${KEEL_ROOT:?}
 keel=${KEEL_BIN:?}/keel
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 cd "$tmp"  # the shipped vehicle files are compiled in: any working directory works
 
 batch() {  # NAME [extra args]: runs config/scenarios/NAME.toml
@@ -15,7 +18,7 @@ batch() {  # NAME [extra args]: runs config/scenarios/NAME.toml
     >"$tmp/$name.json" 2>"$tmp/$name.err"
 }
 judge() {  # NAME PYTHON: prints "ok - ..." / "not ok - ..." from a python expression on rows r, summary d
-  /usr/bin/env python3 - "$tmp/$1.csv" "$tmp/$1.json" "$2" "$3" <<'PY'
+  tap_run /usr/bin/env python3 - "$tmp/$1.csv" "$tmp/$1.json" "$2" "$3" <<'PY'
 import csv, json, sys
 rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(open(sys.argv[1]))]
 d = json.loads(open(sys.argv[2]).read().strip().splitlines()[-1])
@@ -33,11 +36,11 @@ header=t_s,north_m,east_m,depth_m,roll_deg,pitch_deg,heading_deg,u_mps,v_mps,w_m
 
 # 1. Steady speed at 200 rpm within 5 % of 33.3 ft/s.
 if batch steady-speed-200rpm; then
-  echo "ok - keel batch steady-speed-200rpm exits 0"
+  ok "keel batch steady-speed-200rpm exits 0"
   if [[ $(head -1 "$tmp/steady-speed-200rpm.csv") == "$header"* ]]; then
-    echo "ok - CSV header has the issue's columns in order"
+    ok "CSV header has the issue's columns in order"
   else
-    echo "not ok - CSV header: $(head -1 "$tmp/steady-speed-200rpm.csv")"
+    nok "CSV header: $(head -1 "$tmp/steady-speed-200rpm.csv")"
   fi
   judge steady-speed-200rpm "steady speed at 200 rpm within 5 % of 33.3 ft/s" \
     '(abs(r[-1]["u_mps"] / 0.3048 - 33.3) <= 0.05 * 33.3, "%.3f ft/s after %.0f s" % (r[-1]["u_mps"] / 0.3048, r[-1]["t_s"]))'
@@ -46,7 +49,7 @@ if batch steady-speed-200rpm; then
   judge steady-speed-200rpm "the order is one logged kOrder input, none refused" \
     '(d["inputs"] == 1 and d["rejected"] == {} and d["allocs_after_freeze"] == 0, "inputs %d rejected %s allocs %d" % (d["inputs"], d["rejected"], d["allocs_after_freeze"]))'
 else
-  echo "not ok - keel batch steady-speed-200rpm: $(cat "$tmp/steady-speed-200rpm.err")"
+  nok "keel batch steady-speed-200rpm: $(cat "$tmp/steady-speed-200rpm.err")"
 fi
 
 # 2. Turning circle: 20 deg rudder at 150 rpm, diameter 2..8 ship lengths, to starboard.
@@ -56,7 +59,7 @@ if batch turning-circle-20deg-150rpm; then
   judge turning-circle-20deg-150rpm "right rudder turns to starboard (heading increases at first)" \
     '(0 < r[60]["heading_deg"] < 180 and r[60]["r_dps"] > 0, "heading %.1f deg at 60 s" % r[60]["heading_deg"])'
 else
-  echo "not ok - keel batch turning-circle-20deg-150rpm: $(cat "$tmp/turning-circle-20deg-150rpm.err")"
+  nok "keel batch turning-circle-20deg-150rpm: $(cat "$tmp/turning-circle-20deg-150rpm.err")"
 fi
 
 # 3. Flooded tanks, zero planes: depth within 1 m for 10 minutes at 5 m/s.
@@ -64,7 +67,7 @@ if batch depth-hold-5mps; then
   judge depth-hold-5mps "flooded, zero planes: depth within 1 m for 10 min at 5 m/s" \
     '(max(abs(x["depth_m"] - 100) for x in r) < 1.0 and abs(r[-1]["u_mps"] - 5) < 0.05 and r[-1]["t_s"] == 600, "max deviation %.3g m, u %.3f m/s" % (max(abs(x["depth_m"] - 100) for x in r), r[-1]["u_mps"]))'
 else
-  echo "not ok - keel batch depth-hold-5mps: $(cat "$tmp/depth-hold-5mps.err")"
+  nok "keel batch depth-hold-5mps: $(cat "$tmp/depth-hold-5mps.err")"
 fi
 
 # 4. Blow from 50 m: surfaces, settles with positive freeboard, no growing oscillation.
@@ -76,7 +79,7 @@ if batch emergency-blow-50m; then
   judge emergency-blow-50m "the blow is slower at depth (first 10 % of the tank at 50 m vs the last 10 % near the surface)" \
     '(lambda t90, t10, t0: ((t90 - t0) > (t10 - [x for x in r if x["mbt_fwd_level"] <= 0.2][0]["t_s"]), "0.9 at %.0f s, 0.1 at %.0f s" % (t90, t10)))([x for x in r if x["mbt_fwd_level"] <= 0.9][0]["t_s"], [x for x in r if x["mbt_fwd_level"] <= 0.1][0]["t_s"], 5.0)'
 else
-  echo "not ok - keel batch emergency-blow-50m: $(cat "$tmp/emergency-blow-50m.err")"
+  nok "keel batch emergency-blow-50m: $(cat "$tmp/emergency-blow-50m.err")"
 fi
 
 # 5. Dive on the stern planes.
@@ -86,7 +89,7 @@ if batch dive-stern-planes; then
   judge dive-stern-planes "planes move at 4 deg/s and stop at the order" \
     '(abs(r[11]["stern_planes_deg"] - 4) < 1e-6 and abs(r[12]["stern_planes_deg"] - 5) < 1e-6, "%.1f, %.1f deg" % (r[11]["stern_planes_deg"], r[12]["stern_planes_deg"]))'
 else
-  echo "not ok - keel batch dive-stern-planes: $(cat "$tmp/dive-stern-planes.err")"
+  nok "keel batch dive-stern-planes: $(cat "$tmp/dive-stern-planes.err")"
 fi
 
 # 6. Same inputs, same state hash; and the input log replays to it.
@@ -98,9 +101,9 @@ h1=$(/usr/bin/env python3 -c 'import json,sys; print(json.load(open(sys.argv[1])
 rc=$?
 h2=$(/usr/bin/env python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["state_hash"])' "$tmp/replay.json" 2>/dev/null)
 if [[ $rc -eq 0 && -n $h1 && $h1 == "$h2" ]]; then
-  echo "ok - dive-and-surface replays from its input log to the same state hash ($h1)"
+  ok "dive-and-surface replays from its input log to the same state hash ($h1)"
 else
-  echo "not ok - replay rc $rc, hashes $h1 / $h2"
+  nok "replay rc $rc, hashes $h1 / $h2"
 fi
 judge dive-and-surface "vent, dive, run submerged, blow and surface" \
   '(max(x["depth_m"] for x in r) > 30 and r[-1]["depth_m"] < 5 and d["vehicle"]["freeboard_m"] > 0, "max depth %.1f m, final %.2f m" % (max(x["depth_m"] for x in r), r[-1]["depth_m"]))'
@@ -108,50 +111,50 @@ judge dive-and-surface "vent, dive, run submerged, blow and surface" \
 # 7. --vehicle overrides the scenario's vehicle; a bad vehicle path is a configuration error.
 if batch depth-hold-5mps --vehicle config/vehicles/suboff.toml &&
    grep -q '"name":"DARPA SUBOFF (Appendix A)"' "$tmp/depth-hold-5mps.json"; then
-  echo "ok - --vehicle swaps the vehicle file by path alone"
+  ok "--vehicle swaps the vehicle file by path alone"
 else
-  echo "not ok - --vehicle config/vehicles/suboff.toml"
+  nok "--vehicle config/vehicles/suboff.toml"
 fi
 batch depth-hold-5mps --vehicle "$tmp/none.toml"
 rc=$?
 if [[ $rc -eq 3 ]] && grep -q "none.toml:0: cannot read vehicle file" "$tmp/depth-hold-5mps.err"; then
-  echo "ok - a missing vehicle file is a configuration error (exit 3) naming the file"
+  ok "a missing vehicle file is a configuration error (exit 3) naming the file"
 else
-  echo "not ok - missing vehicle file: rc $rc $(cat "$tmp/depth-hold-5mps.err")"
+  nok "missing vehicle file: rc $rc $(cat "$tmp/depth-hold-5mps.err")"
 fi
 printf 'duration_s = 5\n[[orders]]\nt_s = 1\nrudder = 3\n' >"$tmp/bad.toml"
 "$keel" batch --scenario "$tmp/bad.toml" --quiet >/dev/null 2>"$tmp/bad.err"
 rc=$?
 if [[ $rc -eq 3 ]] && grep -q "bad.toml:4: orders\[0\].rudder: unknown key" "$tmp/bad.err"; then
-  echo "ok - a bad scenario is refused with file:line: key"
+  ok "a bad scenario is refused with file:line: key"
 else
-  echo "not ok - bad scenario: rc $rc $(cat "$tmp/bad.err")"
+  nok "bad scenario: rc $rc $(cat "$tmp/bad.err")"
 fi
 # The dynamics scenarios and the vehicle files (crew_*.toml belong to the crew tests).
 for f in "$root"/config/scenarios/{steady-speed-200rpm,turning-circle-20deg-150rpm,depth-hold-5mps,emergency-blow-50m,dive-stern-planes,dive-and-surface}.toml \
-         "$root"/config/vehicles/*.toml; do
+         "${vehicle_files[@]}"; do
   if "$keel" check-config "$f" >/dev/null 2>"$tmp/check.err"; then
-    echo "ok - check-config $(basename "$f")"
+    ok "check-config $(basename "$f")"
   else
-    echo "not ok - check-config $(basename "$f"): $(cat "$tmp/check.err")"
+    nok "check-config $(basename "$f"): $(cat "$tmp/check.err")"
   fi
 done
 
 # 8. The progress bar appears only on a terminal.
 "$keel" batch --scenario "$root/config/scenarios/depth-hold-5mps.toml" >/dev/null 2>"$tmp/notty.err"
 if ! grep -q "keel batch \[" "$tmp/notty.err"; then
-  echo "ok - no progress bar when stderr is not a terminal"
+  ok "no progress bar when stderr is not a terminal"
 else
-  echo "not ok - progress bar written to a non-terminal"
+  nok "progress bar written to a non-terminal"
 fi
 if command -v script >/dev/null; then
   script -qec "$keel batch --scenario $root/config/scenarios/depth-hold-5mps.toml --out $tmp/tty.csv" /dev/null </dev/null \
     >"$tmp/tty.out" 2>&1
   if grep -q "keel batch \[#*\] 100% t=600 s" "$tmp/tty.out"; then
-    echo "ok - progress bar on a terminal, ending at 100 %"
+    ok "progress bar on a terminal, ending at 100 %"
   else
-    echo "not ok - no progress bar on a terminal: $(tr '\r' '\n' <"$tmp/tty.out" | tail -3)"
+    nok "no progress bar on a terminal: $(tr '\r' '\n' <"$tmp/tty.out" | tail -3)"
   fi
 else
-  echo "ok - # SKIP script(1) not installed"
+  skip "script(1) not installed"
 fi

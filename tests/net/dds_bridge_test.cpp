@@ -123,10 +123,18 @@ TEST(DdsBridge, VehicleStateSamplesCarryTheTickState) {
   Rig rig;
   for (int i = 0; i < 50; ++i) {
     rig.k->run_one_tick();
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // let dds-pub keep up
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // pacing, not synchronisation
   }
-  const auto got = take_until<VehicleStateMsg>(reader, 50, 5.0);
-  CHECK(got.size() >= 10);  // best effort: most arrive in-process; none may be wrong
+  rig.bridge->stop();  // dds-pub writes what the ring still holds before it exits
+  const auto s = rig.bridge->stats();
+  const uint64_t written = s.written[static_cast<size_t>(Topic::kVehicleState)];
+  const auto got = take_until<VehicleStateMsg>(reader, written, 5.0);
+  // Under load dds-pub may fall behind and the latest-value ring overwrites: every sample is
+  // written or counted as dropped, at least the last is written, and none is wrong.
+  LONGS_EQUAL(50, s.handed_off[static_cast<size_t>(Topic::kVehicleState)]);
+  CHECK_EQUAL(50u, written + s.ring_dropped[static_cast<size_t>(Topic::kVehicleState)]);
+  CHECK(written >= 1);
+  CHECK(!got.empty() && got.size() <= written);
   for (const auto& m : got) {
     kernel::OwnShip e;
     FakeVehicle::expected(m.tick, e);
@@ -134,11 +142,6 @@ TEST(DdsBridge, VehicleStateSamplesCarryTheTickState) {
     fill_vehicle_state(e, m.tick, want);
     MEMCMP_EQUAL(&want, &m, sizeof m);
   }
-  rig.bridge->stop();
-  const auto s = rig.bridge->stats();
-  LONGS_EQUAL(50, s.handed_off[static_cast<size_t>(Topic::kVehicleState)]);
-  CHECK(s.written[static_cast<size_t>(Topic::kVehicleState)] +
-            s.ring_dropped[static_cast<size_t>(Topic::kVehicleState)] == 50);
 }
 
 TEST(DdsBridge, HealthReportsTickStatisticsAndRefusals) {
@@ -221,29 +224,23 @@ TEST(DdsBridge, ControlInputRingFullRefusesTheNewestAndCountsThem) {
   f.payload_size = 1;
   f.mac_size = 16;
   ControlInputMsg msg;
-  for (int i = 0; i < 600; ++i) {  // paced so the reader's keep-last-16 cache keeps up
+  // Each write waits until the receive thread has taken it (a condition, not a sleep), so
+  // the reader's keep-last cache never overflows whatever the load: exactly 600 arrive.
+  for (uint64_t i = 0; i < 600; ++i) {
     ++f.counter;
     to_msg(f, msg);
     CHECK(dds_write(w, &msg) == DDS_RETCODE_OK);
-    std::this_thread::sleep_for(std::chrono::microseconds(100));
-  }
-  // Wait until the receive thread has taken everything it will take.
-  uint64_t last = 0;
-  auto t_last = std::chrono::steady_clock::now();
-  for (;;) {
-    const uint64_t now_rx = rig.bridge->stats().control_received;
-    if (now_rx != last) {
-      last = now_rx;
-      t_last = std::chrono::steady_clock::now();
-    } else if (now_rx >= 600 ||
-               std::chrono::steady_clock::now() - t_last > std::chrono::milliseconds(500)) {
-      break;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (rig.bridge->stats().control_received < i + 1) {
+      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(10)) {
+        FAIL("the bridge's receive thread did not take a ControlInput within 10 s");
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   const BridgeStats before = rig.bridge->stats();
-  CHECK_TEXT(before.control_received > 256, "fewer samples reached the bridge than its ring holds");
-  CHECK_EQUAL(before.control_received - 256, before.control_dropped);
+  LONGS_EQUAL(600, before.control_received);
+  LONGS_EQUAL(600 - 256, before.control_dropped);
   LONGS_EQUAL(0, before.control_delivered);
 
   auto batch = std::make_unique<kernel::InputBatch>();
@@ -334,17 +331,28 @@ TEST(DdsBridge, MasterStateIsPublishedOnChangeAndAtItsRate) {
     ring.push(m);
     ctx.tick = t;
     bridge->emit(ctx);  // wakes dds-pub, which drains the master ring
-    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    std::this_thread::sleep_for(std::chrono::milliseconds(3));  // pacing, not synchronisation
   }
   bridge->stop();  // dds-pub drains the ring before it exits
-  auto got = take_until<MasterStateMsg>(reader, 5, 5.0);
-  const auto extra = take_until<MasterStateMsg>(reader, 1, 0.3);
-  got.insert(got.end(), extra.begin(), extra.end());
+  const BridgeStats st = bridge->stats();
+  const uint64_t written = st.written[static_cast<size_t>(Topic::kMasterState)];
+  auto got = take_until<MasterStateMsg>(reader, written, 5.0);
+  LONGS_EQUAL(written, got.size());
+  LONGS_EQUAL(20, st.handed_off[static_cast<size_t>(Topic::kMasterState)]);
   std::vector<uint64_t> ticks;
   for (const auto& g : got) ticks.push_back(g.tick);
-  // Ticks 0 (first), 5 (period), 7 (change), 12, 17 (period from 7).
-  const std::vector<uint64_t> want{0, 5, 7, 12, 17};
-  CHECK_TEXT(ticks == want, "master state publication ticks");
+  if (ring.dropped() == 0) {
+    // dds-pub saw every tick: ticks 0 (first), 5 (period), 7 (change), 12, 17 (period from 7).
+    const std::vector<uint64_t> want{0, 5, 7, 12, 17};
+    CHECK_TEXT(ticks == want, "master state publication ticks");
+  } else {
+    // dds-pub fell behind (load) and the ring overwrote some ticks, each counted: what was
+    // published is still in order, starts with the first state dds-pub saw and includes
+    // the change (it is in the last sample, which the ring always keeps).
+    CHECK(!ticks.empty());
+    for (size_t i = 1; i < ticks.size(); ++i) CHECK(ticks[i] > ticks[i - 1]);
+    CHECK(ticks.back() >= 7);
+  }
   const MasterStateMsg& last = got.back();
   DOUBLES_EQUAL(10.0, last.controls[0], 0);
   LONGS_EQUAL(2, last.holder[0]);

@@ -4,6 +4,7 @@
 # 0 with DDS attached.
 source "$(dirname "$0")/dds_lib.sh"
 dds_enter_netns "$@"
+plan 8
 T=$(dds_tmp)
 
 dds_start "$KEEL_BIN/keel" run --dds --no-realtime --quiet --duration 6 >"$T/run.json" 2>"$T/run.err"

@@ -2,13 +2,14 @@
 # namespace (unshare -n, loopback brought up) where the host allows it, so its DDS
 # traffic cannot reach any other interface or any other test run; falls back to the
 # host's loopback (with the loopback-only Cyclone configuration) otherwise.
-#   dds_enter_netns "$@"   first thing in a script
+#   dds_enter_netns "$@"   first thing in a script (then `plan N`: tests/lib/tap.sh)
 #   dds_tmp                a per-script temporary directory (removed at exit)
 #   dds_start CMD...       start a background process (killed at exit); pid in DDS_PID
 set -uo pipefail
 : "${KEEL_BIN:?run through make test (KEEL_BIN)}"
 : "${KEEL_ROOT:=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$KEEL_ROOT/config/cyclonedds-loopback.xml}
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
 
 dds_enter_netns() {
   if [[ -z ${KEEL_DDS_NETNS:-} ]]; then
@@ -34,12 +35,10 @@ dds_cleanup() {
   for p in "${DDS_PIDS[@]}"; do wait "$p" 2>/dev/null; done
   rm -rf "$DDS_TMP"
 }
-trap dds_cleanup EXIT
+at_exit dds_cleanup
 dds_tmp() { echo "$DDS_TMP"; }
 dds_start() {
   "$@" &
   DDS_PID=$!
   DDS_PIDS+=("$DDS_PID")
 }
-
-. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"

@@ -8,6 +8,8 @@
 # Also: Cyclone accepts the shipped XML without a warning or error.
 source "$(dirname "$0")/dds_lib.sh"
 T=$(dds_tmp)
+mapfile -t ifaces < <(ip -o link show up | awk -F': ' '{print $2}' | sed 's/@.*//' | grep -vx lo)
+plan $((2 + 2 * (2 + ${#ifaces[@]})))
 domain=$((150 + $$ % 80))  # away from other runs on this host's loopback
 rtps='udp and udp[8:4] = 0x52545053'
 # On lo, only this domain's ports (RTPS port mapping: 7400 + 250 x domain + 0..249).
@@ -35,14 +37,11 @@ else
   not_ok "Cyclone interface selection"; grep -i interface "$T/cdds.log" | head
 fi
 
-mapfile -t ifaces < <(ip -o link show up | awk -F': ' '{print $2}' | sed 's/@.*//' | grep -vx lo)
 if ((${#ifaces[@]} == 0)); then
-  ok "# SKIP no real interface is up: nothing could leave loopback"
-  exit 0
+  skip_rest "no real interface is up: nothing could leave loopback"
 fi
 if ! tshark -D >/dev/null 2>&1; then
-  ok "# SKIP tshark cannot list capture interfaces here (needs capture permission)"
-  exit 0
+  skip_rest "tshark cannot list capture interfaces here (needs capture permission)"
 fi
 
 capture() {  # capture NAME IFACE FILTER: start tshark, wait until it is capturing
@@ -79,7 +78,8 @@ for mode in 0 1; do
   if ((started == 0)); then
     # No capture permission (an unprivileged CI user): the namespace-isolated DDS tests
     # still hold; this proof needs root or CAP_NET_RAW for dumpcap.
-    ok "# SKIP tshark could not capture here ($label): $(head -c 200 "$T"/*.tshark.log | tr '\n' ' ')"
+    why="tshark could not capture here ($label): $(head -c 200 "$T"/*.tshark.log | tr '\n' ' ')"
+    for _ in $(seq $((2 + ${#ifaces[@]}))); do skip "$why"; done
     for p in "${DDS_PIDS[@]}"; do kill "$p" 2>/dev/null; done
     DDS_PIDS=()
     continue

@@ -5,6 +5,7 @@
 # sample got the one the writer kept for late joiners. Then the 10 Hz default.
 source "$(dirname "$0")/dds_lib.sh"
 dds_enter_netns "$@"
+plan 5
 T=$(dds_tmp)
 
 printf '[dds]\nmaster_state_hz = 0\n' >"$T/onchange.toml"

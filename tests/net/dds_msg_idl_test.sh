@@ -5,7 +5,10 @@
 # Keel's topics: the wire layout (XCDR1, final) follows from these declarations.
 set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
-/usr/bin/python3 - "$root" <<'PY'
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+msgs=("$root"/net/idl/keel_msgs/msg/*.msg)
+plan $((1 + 2 * ${#msgs[@]}))  # one per struct and one per constants set, plus the file set
+tap_run /usr/bin/python3 - "$root" <<'PY'
 import glob, os, re, sys
 root = sys.argv[1]
 idl_to_ros = {"boolean": "bool", "double": "float64", "float": "float32", "octet": "byte",

@@ -6,6 +6,7 @@
 # entity after its timeout and the DDS instance is disposed.
 source "$(dirname "$0")/dds_lib.sh"
 dds_enter_netns "$@"
+plan 4
 T=$(dds_tmp)
 
 common='[kernel]

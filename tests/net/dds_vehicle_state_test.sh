@@ -6,6 +6,7 @@
 # recomputed in closed form below, so the comparison is with an analytic truth.
 source "$(dirname "$0")/dds_lib.sh"
 dds_enter_netns "$@"
+plan 8
 T=$(dds_tmp)
 
 cat >"$T/run.toml" <<'EOF'
@@ -104,7 +105,6 @@ rpm = 150
 EOF
 dds_start "$KEEL_BIN/keel" run --config "$T/vehicle.toml" --dds --no-realtime --quiet --duration 8 >"$T/vrun.json" 2>"$T/vrun.err"
 kp=$DDS_PID
-sleep 1
 "$KEEL_BIN/keel-listen" --topic vehicle_state --count 20 --timeout 15 >"$T/vv.jsonl" 2>/dev/null
 check "keel-listen --topic vehicle_state --count 20 against keel run with the SSN (rc=$?)" test $? -eq 0
 wait "$kp"

@@ -3,11 +3,13 @@
 # changes nothing else: the own ship's Entity State decisions, the remote entity table and
 # the allocation count are those of the same run without the flood.
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 14
 here=$(cd "$(dirname "$0")" && pwd)
 keel=${KEEL_BIN:?}/keel
 py=/usr/bin/python3
 tmp=$(mktemp -d /tmp/keel-dis-flood.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 
 per_tick=128  # the drain bound under test (the rx ring holds 512)
 run() {  # NAME FLOOD_COUNT
@@ -45,13 +47,13 @@ CONF
   "$keel" run --config "$tmp/$1.toml" --duration 10 --quiet >"$tmp/$1.json" 2>"$tmp/$1.err"
   local rc=$?
   wait "$peer"
-  if ((rc == 0)); then echo "ok - $1 run exits 0"; else echo "not ok - $1 run exits 0 (rc $rc)"; tail -5 "$tmp/$1.err"; fi
+  if ((rc == 0)); then ok "$1 run exits 0"; else nok "$1 run exits 0 (rc $rc)"; tail -5 "$tmp/$1.err"; fi
 }
 
 run baseline 0
 run flood 60000
 
-$py - "$tmp" "$per_tick" <<'PY'
+tap_run $py - "$tmp" "$per_tick" <<'PY'
 import json, sys
 tmp = sys.argv[1]
 def load(n):

@@ -5,11 +5,13 @@
 # stays 0. The own ship is the scripted track (app/scripted_ownship.hpp) whose truth
 # tests/net/dis_oracle.py recomputes independently. A Python socket is the other simulator.
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 13
 here=$(cd "$(dirname "$0")" && pwd)
 keel=${KEEL_BIN:?}/keel
 py=/usr/bin/python3
 tmp=$(mktemp -d /tmp/keel-dis-live.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 read -r p_peer p_keel < <($py "$here/free_ports.py" 2)
 
 cat >"$tmp/keel.toml" <<EOF
@@ -73,9 +75,9 @@ for _ in $(seq 50); do [[ -f $tmp/rx.txt.ready ]] && break; sleep 0.1; done
 "$keel" run --config "$tmp/keel.toml" --duration 24 --quiet >"$tmp/summary.json" 2>"$tmp/stderr.txt"
 rc=$?
 wait "$rec"
-if ((rc == 0)); then echo "ok - keel run with DIS exits 0"; else echo "not ok - keel run with DIS exits 0 (rc $rc)"; cat "$tmp/stderr.txt"; fi
+if ((rc == 0)); then ok "keel run with DIS exits 0"; else nok "keel run with DIS exits 0 (rc $rc)"; cat "$tmp/stderr.txt"; fi
 
-$py - "$tmp" "$here" <<'PY'
+tap_run $py - "$tmp" "$here" <<'PY'
 import json, math, sys
 sys.path.insert(0, sys.argv[2])
 import dis_oracle as o

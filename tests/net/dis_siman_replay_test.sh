@@ -6,11 +6,13 @@
 #  - the run is logged; `keel replay` of the log, with no sockets, decodes the same datagrams
 #    in the kernel and reproduces the state hash, the contact list and the refusal counts.
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 14
 here=$(cd "$(dirname "$0")" && pwd)
 keel=${KEEL_BIN:?}/keel
 py=/usr/bin/python3
 tmp=$(mktemp -d /tmp/keel-dis-siman.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 read -r p_peer p_keel < <($py "$here/free_ports.py" 2)
 cat >"$tmp/keel.toml" <<CONF
 [kernel]
@@ -42,12 +44,12 @@ for _ in $(seq 50); do [[ -f $tmp/rx.ready ]] && break; sleep 0.1; done
 "$keel" run --config "$tmp/keel.toml" --duration 9 --quiet --log "$tmp/run.log" >"$tmp/run.json" 2>"$tmp/run.err"
 rc=$?
 wait "$peer"
-if ((rc == 0)); then echo "ok - keel run --log exits 0"; else echo "not ok - keel run --log exits 0 (rc $rc)"; cat "$tmp/run.err"; fi
+if ((rc == 0)); then ok "keel run --log exits 0"; else nok "keel run --log exits 0 (rc $rc)"; cat "$tmp/run.err"; fi
 "$keel" replay "$tmp/run.log" --quiet >"$tmp/replay.json" 2>"$tmp/replay.err"
 rc=$?
-if ((rc == 0)); then echo "ok - keel replay exits 0"; else echo "not ok - keel replay exits 0 (rc $rc)"; cat "$tmp/replay.err"; fi
+if ((rc == 0)); then ok "keel replay exits 0"; else nok "keel replay exits 0 (rc $rc)"; cat "$tmp/replay.err"; fi
 
-$py - "$tmp" "$here" <<'PY'
+tap_run $py - "$tmp" "$here" <<'PY'
 import json, sys
 sys.path.insert(0, sys.argv[2])
 import dis_oracle as o

@@ -9,11 +9,13 @@
 # track at that time comes from tests/net/dis_oracle.py. Only the instance that stops first
 # is checked for the distance (the other keeps extrapolating a ship that stopped sending).
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 25
 here=$(cd "$(dirname "$0")" && pwd)
 keel=${KEEL_BIN:?}/keel
 py=/usr/bin/python3
 tmp=$(mktemp -d /tmp/keel-dis-two.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 
 # conf NAME ENTITY MARKING MODE ADDRESS LISTEN INTERFACE HEADING NORTH LEGS...
 conf() {
@@ -54,10 +56,10 @@ EOF
 legs_a=(6,5,0 2,5,5 2,5,-5 3,6,3 5,6,0)
 legs_b=(4,3,0 3,3.5,-4 5,4,2 6,4,0)
 
-# check TAG SHORTER: the dead-reckoning check applies to the instance that stopped first (the
+# judge_pair TAG SHORTER: the dead-reckoning check applies to the instance that stopped first (the
 # other was still sending until its end); both are checked for the contact itself.
-check() {
-  $py - "$tmp" "$here" "$1" "${legs_a[*]}" "${legs_b[*]}" "$2" <<'PY'
+judge_pair() {
+  tap_run $py - "$tmp" "$here" "$1" "${legs_a[*]}" "${legs_b[*]}" "$2" <<'PY'
 import json, math, sys
 sys.path.insert(0, sys.argv[2])
 import dis_oracle as o
@@ -101,28 +103,28 @@ run_pair() {  # MODE A_ADDR A_LISTEN B_ADDR B_LISTEN IFACE DUR_A DUR_B
   local pb=$!
   wait $pa; local ra=$?
   wait $pb; local rb=$?
-  if ((ra == 0 && rb == 0)); then echo "ok - $1: both instances exit 0"; else
-    echo "not ok - $1: both instances exit 0 (rc $ra $rb)"; cat "$tmp/a.err" "$tmp/b.err"; fi
+  if ((ra == 0 && rb == 0)); then ok "$1: both instances exit 0"; else
+    nok "$1: both instances exit 0 (rc $ra $rb)"; cat "$tmp/a.err" "$tmp/b.err"; fi
 }
 
 read -r pa pb < <($py "$here/free_ports.py" 2)
 # The shorter run ends while the other ship turns: its estimate is between updates, off the
 # straight line.
 run_pair unicast "127.0.0.1:$pb" "127.0.0.1:$pa" "127.0.0.1:$pa" "127.0.0.1:$pb" "" 9.4 14
-check unicast a
+judge_pair unicast a
 run_pair unicast "127.0.0.1:$pb" "127.0.0.1:$pa" "127.0.0.1:$pa" "127.0.0.1:$pb" "" 14 11.6
-check unicast b
+judge_pair unicast b
 
 if unshare -rn true 2>/dev/null; then
-  export -f conf run_pair
+  export -f conf run_pair ok nok
   export tmp keel
   export legs_a_s="${legs_a[*]}" legs_b_s="${legs_b[*]}"
-  unshare -rn bash -c '
+  tap_run unshare -rn bash -c '
     ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || exit 1
     read -r -a legs_a <<<"$legs_a_s"; read -r -a legs_b <<<"$legs_b_s"
     run_pair multicast 239.1.2.3:3000 0.0.0.0:3000 239.1.2.3:3000 0.0.0.0:3000 127.0.0.1 14 7.3
   '
-  check multicast b
+  judge_pair multicast b
 else
-  echo "ok - multicast: # SKIP unshare -rn (user network namespaces) not permitted here"
+  for _ in $(seq 9); do skip "multicast: unshare -rn (user network namespaces) not permitted here"; done
 fi

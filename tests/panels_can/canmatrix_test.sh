@@ -4,8 +4,8 @@
 set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 bin=${KEEL_BIN:-$root/build/bin}
-if ! /usr/bin/python3 -c 'import canmatrix' 2>/dev/null; then
-  echo "not ok - canmatrix is not importable by /usr/bin/python3 (make deps installs python3-canmatrix)"
-  exit 1
-fi
-/usr/bin/python3 "$root/tests/panels_can/canmatrix_check.py" "$root/panels_can/keel_consoles.dbc" "$bin/keel-cantool"
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan "$(grep -c '^BO_ ' "$root/panels_can/keel_consoles.dbc")"  # one check per message
+/usr/bin/python3 -c 'import canmatrix' 2>/dev/null ||
+  bail "canmatrix importable by /usr/bin/python3 (make deps installs python3-canmatrix)"
+tap_run /usr/bin/python3 "$root/tests/panels_can/canmatrix_check.py" "$root/panels_can/keel_consoles.dbc" "$bin/keel-cantool"

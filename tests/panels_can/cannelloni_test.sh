@@ -10,6 +10,8 @@
 # the same decisions; a saturated bus (8,000 frames/s) loses no frame.
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 26
 . "$here/can_lib.sh"
 tmp=$(mktemp -d /tmp/keel-cannelloni.XXXXXX)
 pids=()
@@ -17,9 +19,7 @@ cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
   rm -rf "$tmp"
 }
-trap cleanup EXIT
-[[ -n ${KEEL_KEEP_TMP:-} ]] && trap - EXIT
-. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+[[ -n ${KEEL_KEEP_TMP:-} ]] || at_exit cleanup
 
 cfg=$(can_test_config "$tmp")
 "$KEEL_BIN/keel" keygen "$tmp/keys.toml" --station 1:helm-console --station 2:weapons-console >/dev/null || {
@@ -165,4 +165,3 @@ if start_keel "$tmp/sat.json" "$tmp/sat.err" --duration 4; then
 else
   nok "keel run for the saturation run started: $(tail -3 "$tmp/sat.err")"
 fi
-exit $((fails > 0))

@@ -4,11 +4,10 @@
 # capture-pane: it takes the helm, orders rudder, and shows the boat's heading change.
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 6
 . "$here/can_lib.sh"
-command -v tmux >/dev/null || {
-  echo "not ok - tmux is installed (make deps installs it)"
-  exit 1
-}
+command -v tmux >/dev/null || bail "tmux (make deps installs it)"
 tmp=$(mktemp -d /tmp/keel-tmux.XXXXXX)
 sock=$tmp/tmux.sock
 session=keelconsole$$
@@ -18,8 +17,7 @@ cleanup() {
   [[ -n $keel_pid ]] && kill "$keel_pid" 2>/dev/null
   rm -rf "$tmp"
 }
-trap cleanup EXIT
-. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+at_exit cleanup
 screen() { tmux -S "$sock" capture-pane -p -t "$session"; }
 # Waits (bounded) until the screen matches REGEX.
 wait_screen() {
@@ -91,4 +89,3 @@ if grep -q '"rejected":{}' "$tmp/summary.json"; then
 else
   nok "Keel refused some of the console's frames: $(tail -1 "$tmp/summary.json" | head -c 300)"
 fi
-exit $((fails > 0))

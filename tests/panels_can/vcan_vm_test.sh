@@ -11,20 +11,27 @@
 # `make test-vcan` runs it alone.
 set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+inner=24  # checks printed inside the VM
 
 if [[ -z ${KEEL_IN_VM:-} ]]; then  # --- host side ------------------------------------------
-  "$root/tools/vm/run.sh" --timeout "${KEEL_VM_TIMEOUT:-240}" "$0"
+  plan $((1 + inner))
+  vmerr=$(mktemp)
+  at_exit 'rm -f "$vmerr"'
+  tap_run "$root/tools/vm/run.sh" --timeout "${KEEL_VM_TIMEOUT:-240}" --env KEEL_TAP_NESTED=1 "$0" 2>"$vmerr"
   rc=$?
-  if ((rc == 124 || rc == 125)); then
-    echo "not ok - the VM booted and ran the CAN test (tools/vm/run.sh exit $rc)"
-    exit 1
+  cat "$vmerr" >&2
+  if grep -q '^# keel-vm: guest ready after' "$vmerr" && ((rc != 124 && rc != 125 && rc != 2)); then
+    ok "the VM booted and ran the CAN test (exit $rc)"
+  else
+    nok "the VM booted and ran the CAN test (tools/vm/run.sh exit $rc)"
   fi
-  exit $rc
+  exit "$rc"
 fi
 
 # --- inside the VM ---------------------------------------------------------------------------
+plan "$inner"
 . "$root/tests/panels_can/can_lib.sh"
-. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
 tmp=$(mktemp -d)
 receivers() { grep -c "^ *$1 " /proc/net/can/rcvlist_all 2>/dev/null || true; }
 # Starts candump -L on DEV into OUT and waits until its socket is registered; sets dump_pid.
@@ -189,4 +196,3 @@ same=0
 [[ "$B_bad_mac $B_not_holder $B_unknown_id $B_bad_length" == "$S_bad_mac $S_not_holder $S_unknown_id $S_bad_length" ]] && same=1
 check "keel batch --can-replay of candump's capture refuses the same frames" test "$same" -eq 1
 ((same)) || { head -c 600 "$tmp/batch.err" | sed 's/^/# /'; head -3 "$tmp/dump.log" | sed 's/^/# /'; }
-exit $((fails > 0))

@@ -6,9 +6,10 @@
 set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 run=$root/tools/vm/run.sh
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 8
+tmp=$(mktemp -d)
+at_exit 'rm -rf "$tmp"'
 
 # 1. status, streams, arguments, environment, cwd (one boot)
 # shellcheck disable=SC2016  # expanded inside the VM
@@ -45,4 +46,3 @@ if grep -q 'timeout: the VM did not finish within 30s' "$tmp/err2" && grep -q 'V
 else
   nok "timeout report: $(head -c 600 "$tmp/err2")"
 fi
-exit $((fails > 0))

@@ -6,32 +6,39 @@
 # Keel's binaries are visible and the repo writable at the host's path.
 set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+inner=12  # checks printed inside the VM
 
 if [[ -z ${KEEL_IN_VM:-} ]]; then  # --- host side ------------------------------------------
+  plan $((2 + inner))
   nonce=$$.$RANDOM
   marker=$root/build/vm/smoke-marker
+  vmerr=$(mktemp)
+  at_exit 'rm -f "$marker" "$vmerr"'
   rm -f "$marker"
-  "$root/tools/vm/run.sh" --timeout "${KEEL_VM_TIMEOUT:-240}" --env "KEEL_SMOKE_NONCE=$nonce" \
-    --env "KEEL_SMOKE_MARKER=$marker" "$0"
+  tap_run "$root/tools/vm/run.sh" --timeout "${KEEL_VM_TIMEOUT:-240}" --env "KEEL_SMOKE_NONCE=$nonce" \
+    --env "KEEL_SMOKE_MARKER=$marker" --env KEEL_TAP_NESTED=1 "$0" 2>"$vmerr"
   rc=$?
-  if ((rc == 124 || rc == 125)); then
-    echo "not ok - VM booted and reported the script's exit status (run.sh exit $rc)"
-    exit 1
-  fi
-  echo "ok - VM booted and reported the script's exit status ($rc)"
-  if [[ -f $marker && $(cat "$marker") == "$nonce" ]]; then
-    echo "ok - a file written inside the VM reached the host repo with the passed environment"
+  cat "$vmerr" >&2
+  # Booted means the guest said so (run.sh's "guest ready" line) and its exit status came
+  # back (run.sh's 124 is a timeout, 125 a VM that never reported, 2 a usage error).
+  if grep -q '^# keel-vm: guest ready after' "$vmerr" && ((rc != 124 && rc != 125 && rc != 2)); then
+    ok "VM booted and reported the script's exit status ($rc)"
   else
-    echo "not ok - marker $marker written inside the VM missing or wrong on the host ('$(cat "$marker" 2>/dev/null)' != '$nonce')"
-    rc=1
+    nok "VM booted and reported the script's exit status (run.sh exit $rc, no guest-ready line: $(tail -n 3 "$vmerr" | tr '\n' ' '))"
   fi
-  rm -f "$marker"
-  exit $rc
+  if [[ -f $marker && $(cat "$marker") == "$nonce" ]]; then
+    ok "a file written inside the VM reached the host repo with the passed environment"
+  else
+    nok "marker $marker written inside the VM missing or wrong on the host ('$(cat "$marker" 2>/dev/null)' != '$nonce')"
+  fi
+  exit "$rc"
 fi
 
 # --- inside the VM ---------------------------------------------------------------------------
-. "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan "$inner"
 tmp=$(mktemp -d)
+at_exit 'rm -rf "$tmp"'
 
 uname_r=$(uname -r)
 check "guest runs Debian's 6.1 kernel ($uname_r)" test "${uname_r#6.1.0-}" != "$uname_r"
@@ -154,5 +161,3 @@ if [[ -n ${KEEL_SMOKE_MARKER:-} ]]; then
   if echo "$KEEL_SMOKE_NONCE" >"$KEEL_SMOKE_MARKER"; then ok "wrote $KEEL_SMOKE_MARKER"; else nok "cannot write $KEEL_SMOKE_MARKER"; fi
 fi
 
-rm -rf "$tmp"
-exit $((fails > 0))

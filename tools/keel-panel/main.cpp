@@ -5,10 +5,13 @@
 //              --set rudder_deg=10 [--set rpm=120] [--heartbeat-for 5]
 // Testing refusals: --tamper flips a bit of each MAC (crew.bad_mac); --key HEX signs
 // with another key; --counter N sets the first freshness counter (default: the wall
-// clock in microseconds, so successive runs keep increasing).
+// clock in microseconds, so successive runs keep increasing). SIGINT or SIGTERM ends the
+// heartbeats early: the panel then waits for its acknowledgements and exits as usual (a
+// test keeps one panel alive for as long as it needs, then stops it).
 // Exit codes: 0 sent and acknowledged, 1 no Keel matched or not acknowledged, 2 usage,
 // 3 bad key file, 4 DDS failure.
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -26,6 +29,9 @@
 namespace crew = keel::kernel::crew;
 
 namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_stop_signal(int) { g_stop = 1; }
 
 bool parse_set(const std::string& s, crew::FieldValue& out, std::string& err) {
   const auto eq = s.find('=');
@@ -74,7 +80,8 @@ int main(int argc, char** argv) {
   app.add_option("--role", role_name, "Role the control input is labelled with");
   app.add_option("--set", sets, "FIELD=VALUE of the control input (repeatable)");
   app.add_option("--counter", counter, "First freshness counter (default: wall clock in us)");
-  app.add_option("--heartbeat-for", heartbeat_for, "Then send heartbeats for S seconds (2 Hz)");
+  app.add_option("--heartbeat-for", heartbeat_for,
+                 "Then send heartbeats for S seconds (2 Hz; SIGINT/SIGTERM ends them early)");
   app.add_option("--wait", wait_s, "Wait this long for a Keel to match (default 10 s)");
   app.add_flag("--tamper", tamper, "Flip a bit of every MAC (the input must be refused)");
   app.add_option("--domain", domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
@@ -169,6 +176,8 @@ int main(int argc, char** argv) {
     msgs.push_back(m);
   }
 
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   auto pub = keel::net::dds::ControlPublisher::create(domain, err);
   if (!pub) {
     std::cerr << "keel-panel: " << err << '\n';
@@ -200,8 +209,10 @@ int main(int argc, char** argv) {
     if (!send(m)) return 4;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < heartbeat_for) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  while (g_stop == 0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < heartbeat_for) {
+    for (int i = 0; i < 10 && g_stop == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (g_stop != 0) break;
     crew::CrewMessage hb;
     hb.type = crew::MessageType::kHeartbeat;
     hb.station = sid;
