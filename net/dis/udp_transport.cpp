@@ -4,12 +4,15 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <ctime>
+
+#include "kernel/thread_name.hpp"
 
 namespace keel::net::dis {
 
@@ -116,6 +119,12 @@ std::unique_ptr<UdpTransport> UdpTransport::open(const DisConfig& cfg, std::stri
       return nullptr;
     }
   }
+  t->tx_wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  t->stop_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (t->tx_wake_fd_ < 0 || t->stop_fd_ < 0) {
+    error = sys_error(where + ": eventfd");
+    return nullptr;
+  }
   sockaddr_in bound{};
   socklen_t len = sizeof bound;
   if (getsockname(t->fd_, reinterpret_cast<sockaddr*>(&bound), &len) == 0) t->bound_port_ = ntohs(bound.sin_port);
@@ -124,16 +133,28 @@ std::unique_ptr<UdpTransport> UdpTransport::open(const DisConfig& cfg, std::stri
 
 UdpTransport::~UdpTransport() {
   stop();
-  if (fd_ >= 0) ::close(fd_);
+  for (const int f : {fd_, tx_wake_fd_, stop_fd_}) {
+    if (f >= 0) ::close(f);
+  }
 }
 
 void UdpTransport::start() {
-  rx_thread_ = std::thread([this] { rx_loop(); });
-  tx_thread_ = std::thread([this] { tx_loop(); });
+  rx_thread_ = std::thread([this] {
+    kernel::name_this_thread("keel-dis-rx");
+    rx_loop();
+  });
+  tx_thread_ = std::thread([this] {
+    kernel::name_this_thread("keel-dis-tx");
+    tx_loop();
+  });
 }
 
 void UdpTransport::stop() noexcept {
   stop_.store(true, std::memory_order_relaxed);
+  if (stop_fd_ >= 0) {
+    const uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = ::write(stop_fd_, &one, sizeof one);
+  }
   if (rx_thread_.joinable()) rx_thread_.join();
   if (tx_thread_.joinable()) tx_thread_.join();
 }
@@ -150,6 +171,8 @@ bool UdpTransport::send(std::span<const uint8_t> d) noexcept {
     tx_ring_drops_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
+  const uint64_t one = 1;  // wakes the send thread; never blocks (EFD_NONBLOCK)
+  [[maybe_unused]] const ssize_t n = ::write(tx_wake_fd_, &one, sizeof one);
   return true;
 }
 
@@ -159,9 +182,9 @@ void UdpTransport::rx_loop() noexcept {
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(uint32_t))];
   uint32_t last_ovfl = 0;
   while (!stop_.load(std::memory_order_relaxed)) {
-    pollfd p{fd_, POLLIN, 0};
-    const int r = ::poll(&p, 1, 50);
-    if (r <= 0) continue;
+    std::array<pollfd, 2> p{{{fd_, POLLIN, 0}, {stop_fd_, POLLIN, 0}}};
+    const int r = ::poll(p.data(), p.size(), -1);
+    if (r <= 0 || (p[0].revents & POLLIN) == 0) continue;
     for (;;) {
       iovec iov{buf.data(), buf.size()};
       msghdr m{};
@@ -202,9 +225,11 @@ void UdpTransport::tx_loop() noexcept {
   TxDatagram& d = tx_out_;
   const sockaddr_in to = to_sockaddr(cfg_.destination);
   while (!stop_.load(std::memory_order_relaxed)) {
-    bool any = false;
+    std::array<pollfd, 2> p{{{tx_wake_fd_, POLLIN, 0}, {stop_fd_, POLLIN, 0}}};
+    (void)::poll(p.data(), p.size(), -1);
+    uint64_t v = 0;
+    [[maybe_unused]] const ssize_t r = ::read(tx_wake_fd_, &v, sizeof v);  // reset (non-blocking)
     while (tx_.pop(d)) {
-      any = true;
       const ssize_t n = ::sendto(fd_, d.bytes.data(), d.size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to),
                                  sizeof to);
       if (n < 0) {
@@ -213,10 +238,6 @@ void UdpTransport::tx_loop() noexcept {
       } else {
         tx_datagrams_.fetch_add(1, std::memory_order_relaxed);
       }
-    }
-    if (!any) {
-      const timespec ts{0, 1'000'000};  // 1 ms: PDUs leave within a millisecond of emit
-      nanosleep(&ts, nullptr);
     }
   }
   while (tx_.pop(d)) {  // flush what the kernel queued before the stop

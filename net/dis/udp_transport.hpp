@@ -3,8 +3,11 @@
 //   receive thread: recvmsg -> rx ring of whole datagrams (RxDatagram) -> DisRxSource::poll
 //                   pushes them into the tick's InputBatch as kDisPdu (so they are logged and
 //                   replayed; decoding and every refusal count happen in the kernel thread);
-//   send thread:    kernel pushes encoded PDUs into the tx ring (DatagramSink::send) ->
-//                   sendto.
+//   send thread:    kernel pushes encoded PDUs into the tx ring (DatagramSink::send) and
+//                   writes an eventfd (non-blocking) -> the send thread, asleep in poll()
+//                   until then, wakes and sendto()s. No PDU, no wake-up.
+// Both threads sleep in poll() with no timeout; stop() wakes them through a second eventfd,
+// so they leave at once.
 // Nothing here blocks the kernel: a full ring drops (rx: the newest datagram; tx: the PDU)
 // and counts it. Socket errors, datagrams over 8192 bytes and the kernel's own receive-
 // buffer overflows (SO_RXQ_OVFL) are counted as I/O statistics (not simulation state).
@@ -86,6 +89,8 @@ class UdpTransport final : public DatagramSink {
   void tx_loop() noexcept;
 
   int fd_ = -1;
+  int tx_wake_fd_ = -1;  // eventfd: the kernel thread wrote a PDU (read by the send thread)
+  int stop_fd_ = -1;     // eventfd: stop() (never read: stays readable for both threads)
   DisConfig cfg_;
   uint16_t bound_port_ = 0;
   std::atomic<bool> stop_{false};
