@@ -71,12 +71,22 @@ void Kernel::tick_once() noexcept {
   ctx.frozen = frozen_;
   ctx.control = this;
 
-  const int64_t cpu_start = thread_cpu_time_ns();
+  // Wall time on the kernel's clock every tick (vDSO); CPU time on sampled ticks only,
+  // read inside the wall window so its own cost never makes CPU exceed wall.
+  const bool sample_cpu = tick_ % TickStats::kCpuSampleEvery == 0;
   int64_t t = clock_.now_ns();
   const int64_t tick_start = t;
+  const int64_t cpu_start = sample_cpu ? thread_cpu_time_ns() : 0;
+  int64_t cpu_t = cpu_start;
   auto lap = [&](Phase p) {
-    const int64_t now = clock_.now_ns();
+    int64_t now = clock_.now_ns();
     stats_.record_phase(p, now - t);
+    if (sample_cpu) {
+      const int64_t cn = thread_cpu_time_ns();
+      stats_.record_phase_cpu(p, cn - cpu_t);
+      cpu_t = cn;
+      now = clock_.now_ns();  // the CPU clock read counts in no phase's wall time
+    }
     t = now;
   };
 
@@ -120,10 +130,18 @@ void Kernel::tick_once() noexcept {
 
   ++tick_;
   ++stats_.ticks;
+  const int64_t cpu_end = sample_cpu ? thread_cpu_time_ns() : 0;
   const int64_t tick_ns = clock_.now_ns() - tick_start;
   if (tick_ns > stats_.max_tick_ns) stats_.max_tick_ns = tick_ns;
-  const int64_t tick_cpu_ns = thread_cpu_time_ns() - cpu_start;
-  if (tick_cpu_ns > stats_.max_tick_cpu_ns) stats_.max_tick_cpu_ns = tick_cpu_ns;
+  if (sample_cpu) {
+    int64_t tick_cpu_ns = cpu_end - cpu_start;
+    // Both clocks count the same nanoseconds; a real clock's wall window contains the CPU
+    // window, so CPU > wall can only be the two clocks' granularity.
+    if (!clock_.simulated() && tick_cpu_ns > tick_ns) tick_cpu_ns = tick_ns;
+    ++stats_.cpu_samples;
+    stats_.cpu_sampled_total_ns += tick_cpu_ns;
+    if (tick_cpu_ns > stats_.max_tick_cpu_ns) stats_.max_tick_cpu_ns = tick_cpu_ns;
+  }
 
   StatusSnapshot snap;
   snap.tick = tick_;
@@ -148,6 +166,7 @@ void Kernel::run_one_tick() noexcept {
 
 void Kernel::run(const std::atomic<bool>& stop) noexcept {
   const alloc::Counts base = alloc::this_thread();
+  const int64_t cpu0 = thread_cpu_time_ns();
   const int64_t t0 = clock_.now_ns();
   uint64_t slot = 0;
   uint32_t late_streak = 0;
@@ -181,6 +200,7 @@ void Kernel::run(const std::atomic<bool>& stop) noexcept {
   const alloc::Counts d = alloc::delta(base);
   allocs_after_freeze_.allocs += d.allocs;  // accumulates over run() and run_one_tick()
   allocs_after_freeze_.frees += d.frees;
+  run_cpu_ns_ += thread_cpu_time_ns() - cpu0;
   stopped_.store(true, std::memory_order_release);
 }
 

@@ -99,6 +99,9 @@ class Kernel final : public KernelControl {
   [[nodiscard]] double rate_hz() const noexcept { return cfg_.rate_hz; }
   [[nodiscard]] int64_t dt_ns() const noexcept { return dt_ns_; }
   [[nodiscard]] alloc::Counts allocs_after_freeze() const noexcept { return allocs_after_freeze_; }
+  // The kernel thread's CPU time over run() (two reads of the thread CPU clock per run):
+  // ticks, sleeps and wake-ups included.
+  [[nodiscard]] int64_t run_cpu_ns() const noexcept { return run_cpu_ns_; }
   [[nodiscard]] const Mailbox<StatusSnapshot>& status() const noexcept { return status_; }
   // True once run() has returned (set by the kernel thread; read by any thread).
   [[nodiscard]] bool stopped() const noexcept { return stopped_.load(std::memory_order_acquire); }
@@ -127,6 +130,7 @@ class Kernel final : public KernelControl {
   bool stop_requested_ = false;
   uint64_t tick_ = 0;
   int64_t sim_time_ns_ = 0;
+  int64_t run_cpu_ns_ = 0;
   uint64_t inputs_ = 0;
   uint64_t state_hash_ = StateHasher::kOffset;
   alloc::Counts allocs_after_freeze_{};

@@ -32,15 +32,25 @@ struct TickStats {
   uint64_t skipped_slots = 0;  // grid slots dropped by the catch-up limit
   int64_t max_lateness_ns = 0; // worst (tick start - its deadline)
   int64_t last_lateness_ns = 0;
+  int64_t lateness_total_ns = 0;  // sum over the ticks (mean = total / ticks)
   int64_t max_tick_ns = 0;     // worst execution time of a whole tick (the kernel's clock)
-  int64_t max_tick_cpu_ns = 0; // worst CPU time of a whole tick (thread CPU clock): the
-                               // work done, without preemption (steal still counts)
+  // CPU time (thread CPU clock: the work done, without preemption; steal still counts) is
+  // read on one tick in kCpuSampleEvery only: the clock has no vDSO path (a system call
+  // of about 1.4 us on a VM), so reading it twice a tick cost more than an RK4 step. The
+  // sampled tick's CPU window lies inside its wall window, so on a real clock
+  // max_tick_cpu_ns <= max_tick_ns.
+  static constexpr uint64_t kCpuSampleEvery = 32;
+  int64_t max_tick_cpu_ns = 0; // worst CPU time of the sampled ticks
+  uint64_t cpu_samples = 0;    // ticks whose CPU time was read
+  int64_t cpu_sampled_total_ns = 0;
+  std::array<PhaseTime, kPhaseCount> phase_cpu{};  // CPU per phase, sampled ticks only
   size_t max_inputs_per_tick = 0;  // largest batch drained in one tick: the intake bound
   std::array<uint64_t, kLatenessBucketsUs.size() + 1> lateness_hist{};
   std::array<PhaseTime, kPhaseCount> phase{};
 
   void record_lateness(int64_t lateness_ns) noexcept {
     last_lateness_ns = lateness_ns;
+    lateness_total_ns += lateness_ns;
     if (lateness_ns > max_lateness_ns) max_lateness_ns = lateness_ns;
     const int64_t us = lateness_ns / 1000;
     size_t b = 0;
@@ -49,6 +59,11 @@ struct TickStats {
   }
   void record_phase(Phase p, int64_t ns) noexcept {
     auto& pt = phase[static_cast<size_t>(p)];
+    pt.total_ns += ns;
+    if (ns > pt.max_ns) pt.max_ns = ns;
+  }
+  void record_phase_cpu(Phase p, int64_t ns) noexcept {
+    auto& pt = phase_cpu[static_cast<size_t>(p)];
     pt.total_ns += ns;
     if (ns > pt.max_ns) pt.max_ns = ns;
   }

@@ -209,28 +209,62 @@ TEST(KernelLoop, RejectsRatesOutsideTenToAThousandHertz) {
 
 namespace {
 
-// Burns real CPU in the step phase of one tick; the simulated clock does not move.
+// Burns real CPU in the step phase of the given ticks; the simulated clock does not move.
 class CpuBurner final : public Component {
  public:
+  CpuBurner(uint64_t a, uint64_t b, int64_t ns) : a_(a), b_(b), ns_(ns) {}
   std::string_view name() const noexcept override { return "burner"; }
   void step(const TickContext& ctx) noexcept override {
-    if (ctx.tick != 2) return;
+    if (ctx.tick != a_ && ctx.tick != b_) return;
     const int64_t start = thread_cpu_time_ns();
-    while (thread_cpu_time_ns() - start < 3 * kMs) {
+    while (thread_cpu_time_ns() - start < ns_) {
     }
   }
+
+ private:
+  uint64_t a_, b_;
+  int64_t ns_;
 };
+
+constexpr uint64_t kEvery = TickStats::kCpuSampleEvery;
 
 }  // namespace
 
-// max_tick_cpu_ns is the work of the worst tick on the thread's CPU clock, measured even
-// when the kernel's clock is simulated (and so reports no execution time at all).
-TEST(KernelLoop, WorstTickCpuTimeIsTheThreadsWorkNotTheKernelClock) {
-  Run r(50.0, 5);
-  CpuBurner burner;
+// max_tick_cpu_ns is the work of the worst sampled tick on the thread's CPU clock, measured
+// even when the kernel's clock is simulated (and so reports no execution time at all); the
+// CPU clock is read on one tick in kCpuSampleEvery only (ticks 0, 32, ...), per phase too.
+TEST(KernelLoop, WorstTickCpuTimeIsTheSampledThreadsWorkNotTheKernelClock) {
+  Run r(50.0, kEvery + 5);
+  CpuBurner burner(2, kEvery, 3 * kMs);  // tick 2 is not sampled, tick 32 is
   r.k->add_component(&burner);
   r.go();
-  CHECK_EQUAL(0, r.k->stats().max_tick_ns);
-  CHECK(r.k->stats().max_tick_cpu_ns >= 3 * kMs);
-  CHECK(r.k->stats().max_tick_cpu_ns < 1'000 * kMs);
+  const TickStats& s = r.k->stats();
+  CHECK_EQUAL(0, s.max_tick_ns);
+  LONGS_EQUAL(2, s.cpu_samples);  // ticks 0 and 32
+  CHECK(s.max_tick_cpu_ns >= 3 * kMs);
+  CHECK(s.max_tick_cpu_ns < 1'000 * kMs);
+  const PhaseTime& step = s.phase_cpu[static_cast<size_t>(Phase::kStep)];
+  CHECK(step.max_ns >= 3 * kMs);
+  CHECK(step.total_ns < 2 * step.max_ns);  // only tick 32's burn was sampled, not tick 2's
+  CHECK(s.cpu_sampled_total_ns >= step.total_ns);
+  CHECK(r.k->run_cpu_ns() >= 6 * kMs);  // run() counts every tick's CPU: both burns
+}
+
+// On a real clock the sampled CPU window lies inside the tick's wall window: the CPU figure
+// never exceeds the wall figure because of its own measuring.
+TEST(KernelLoop, SampledTickCpuNeverExceedsTheTicksWallTime) {
+  MonotonicClock clock;
+  KernelConfig cfg;
+  cfg.rate_hz = 1000;
+  cfg.max_ticks = 3 * kEvery;
+  Kernel k(cfg, clock);
+  CpuBurner burner(kEvery, 2 * kEvery, kMs / 5);
+  k.add_component(&burner);
+  k.freeze();
+  std::atomic<bool> stop{false};
+  k.run(stop);
+  const TickStats& s = k.stats();
+  LONGS_EQUAL(3, s.cpu_samples);
+  CHECK(s.max_tick_cpu_ns >= kMs / 5);
+  CHECK(s.max_tick_cpu_ns <= s.max_tick_ns);
 }
