@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "kernel/thread_name.hpp"
+
 namespace keel::app {
 namespace {
 
@@ -29,7 +31,10 @@ void CsvWriter::freeze() {
   std::fprintf(f_, "%s\n", kHeader);
   push(own_);  // the initial state (t = 0)
   next_ns_ = interval_ns_;
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    kernel::name_this_thread("keel-csv");
+    run();
+  });
 }
 
 void CsvWriter::push(const kernel::OwnShip& o) noexcept {

@@ -1,6 +1,7 @@
 #include "app/summary.hpp"
 
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -154,6 +155,9 @@ std::string summary_json(Topology& topo) {
   j["overruns"] = k.stats().overruns;
   j["skipped_slots"] = k.stats().skipped_slots;
   j["max_lateness_us"] = k.stats().max_lateness_ns / 1000;
+  j["mean_lateness_us"] = k.ticks() ? std::round(static_cast<double>(k.stats().lateness_total_ns) /
+                                                 static_cast<double>(k.ticks()) / 10.0) / 100.0
+                                    : 0.0;
   j["max_tick_us"] = k.stats().max_tick_ns / 1000;
   j["max_tick_cpu_us"] = k.stats().max_tick_cpu_ns / 1000;
   j["allocs_after_freeze"] = k.allocs_after_freeze().allocs;
@@ -176,6 +180,25 @@ std::string summary_json(Topology& topo) {
                               : 0.0}};
   }
   j["phase_time"] = phases;
+  // CPU per phase (thread CPU clock) on the sampled ticks (one in kCpuSampleEvery): the
+  // cost of each phase on a simulated clock too, where phase_time has no wall time to show.
+  const auto& ks = k.stats();
+  nlohmann::ordered_json phase_cpu = nlohmann::ordered_json::object();
+  for (size_t p = 0; p < kernel::kPhaseCount; ++p) {
+    phase_cpu[std::string(kernel::kPhaseNames[p])] = {
+        {"max_us", static_cast<double>(ks.phase_cpu[p].max_ns) / 1000.0},
+        {"mean_us", ks.cpu_samples ? static_cast<double>(ks.phase_cpu[p].total_ns) / 1000.0 /
+                                         static_cast<double>(ks.cpu_samples)
+                                   : 0.0}};
+  }
+  j["phase_cpu"] = phase_cpu;
+  j["cpu_sampled_ticks"] = ks.cpu_samples;
+  j["mean_tick_cpu_us"] = ks.cpu_samples ? static_cast<double>(ks.cpu_sampled_total_ns) / 1000.0 /
+                                               static_cast<double>(ks.cpu_samples)
+                                         : 0.0;
+  // The kernel thread's whole CPU time over the run (sleeps and wake-ups included) per tick.
+  j["kernel_cpu_per_tick_us"] =
+      k.ticks() ? static_cast<double>(k.run_cpu_ns()) / 1000.0 / static_cast<double>(k.ticks()) : 0.0;
   nlohmann::ordered_json hist = nlohmann::ordered_json::array();
   for (size_t b = 0; b < k.stats().lateness_hist.size(); ++b) {
     const uint64_t n = k.stats().lateness_hist[b];
@@ -186,10 +209,21 @@ std::string summary_json(Topology& topo) {
     hist.push_back({{"bucket", label}, {"ticks", n}});
   }
   j["lateness_histogram"] = hist;
-  if (topo.realtime) {
-    j["realtime"] = {{"memory_locked", topo.realtime->memory_locked},
-                     {"fifo", topo.realtime->fifo},
-                     {"pinned", topo.realtime->pinned}};
+  // Always present (a stable name): all false when real-time set-up was not asked for
+  // (batch, replay, --no-realtime), with "requested" saying which.
+  {
+    const hal::RealtimeResult none;
+    const hal::RealtimeResult& rt = topo.realtime ? *topo.realtime : none;
+    j["realtime"] = {{"requested", topo.realtime.has_value()},
+                     {"memory_locked", rt.memory_locked},
+                     {"fifo", rt.fifo},
+                     {"pinned", rt.pinned}};
+  }
+  {
+    const hal::MemoryUse mem = hal::memory_use();
+    j["startup_ms"] = std::round(topo.startup_ms * 100.0) / 100.0;
+    j["rss_mb"] = std::round(mem.rss_mb * 10.0) / 10.0;
+    j["peak_rss_mb"] = std::round(mem.peak_rss_mb * 10.0) / 10.0;
   }
   if (auto* v = topo.verifier()) {
     j["replay_checked_ticks"] = v->checked_ticks();

@@ -78,6 +78,8 @@ class Topology {
   panels_can::CanMasterOut& can_out() noexcept { return *can_out_; }
   // What the real-time set-up got (live runs), for the summary.
   std::optional<hal::RealtimeResult> realtime;
+  // From main() to the kernel thread entering its loop (CLOCK_MONOTONIC), for the summary.
+  double startup_ms = 0;
 
   // Calls every component's freeze(): the end of the configure phase.
   void freeze();

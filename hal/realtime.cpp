@@ -5,6 +5,8 @@
 #include <sys/mman.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <system_error>
 
 namespace keel::hal {
@@ -55,6 +57,35 @@ RealtimeResult apply_realtime(const RealtimeConfig& cfg) {
     }
   }
   return r;
+}
+
+bool set_default_thread_stack(size_t bytes, std::string& error) {
+  pthread_attr_t a;
+  int rc = pthread_getattr_default_np(&a);
+  if (rc == 0) {
+    rc = pthread_attr_setstacksize(&a, bytes);
+    if (rc == 0) rc = pthread_setattr_default_np(&a);
+    (void)pthread_attr_destroy(&a);
+  }
+  if (rc != 0) {
+    error = "thread stack size " + std::to_string(bytes) + ": " + errno_text(rc);
+    return false;
+  }
+  return true;
+}
+
+MemoryUse memory_use() {
+  MemoryUse m;
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (f == nullptr) return m;
+  char line[256];
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    long kb = 0;
+    if (std::sscanf(line, "VmRSS: %ld kB", &kb) == 1) m.rss_mb = static_cast<double>(kb) / 1024.0;
+    if (std::sscanf(line, "VmHWM: %ld kB", &kb) == 1) m.peak_rss_mb = static_cast<double>(kb) / 1024.0;
+  }
+  std::fclose(f);
+  return m;
 }
 
 }  // namespace keel::hal

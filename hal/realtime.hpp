@@ -3,6 +3,7 @@
 // container, RLIMIT_MEMLOCK), the kernel runs without it and one clear warning says so.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -25,5 +26,24 @@ struct RealtimeResult {
 
 // Applies to the calling thread (call it on the kernel thread before freeze).
 RealtimeResult apply_realtime(const RealtimeConfig& cfg);
+
+// The stack size of every thread created after this call without its own attributes
+// (std::thread, Cyclone DDS's threads): glibc's default is RLIMIT_STACK, 8 MB, and under
+// mlockall every byte of it is resident. Keel's threads keep their buffers in their
+// objects, not on the stack. Call it first in main, before any thread exists.
+inline constexpr size_t kThreadStackBytes =
+#if defined(KEEL_SAN)
+    2u << 20;  // sanitizers' instrumentation and fake stacks need more
+#else
+    256u << 10;
+#endif
+bool set_default_thread_stack(size_t bytes, std::string& error);
+
+// Resident memory of this process now and at its peak (/proc/self/status VmRSS, VmHWM).
+struct MemoryUse {
+  double rss_mb = 0;
+  double peak_rss_mb = 0;
+};
+[[nodiscard]] MemoryUse memory_use();
 
 }  // namespace keel::hal

@@ -1,6 +1,7 @@
 #include "kernel/input_log.hpp"
 
 #include "kernel/le_bytes.hpp"
+#include "kernel/thread_name.hpp"
 
 #include <chrono>
 #include <cstring>
@@ -42,7 +43,10 @@ std::unique_ptr<InputLogWriter> InputLogWriter::open(const std::string& path,
   w->wait_when_full_ = wait_when_full;
   w->ring_ = std::make_unique<uint8_t[]>(kRingBytes);
   std::memset(w->ring_.get(), 0, kRingBytes);  // touch the pages now, not in the loop
-  w->writer_ = std::thread([p = w.get()] { p->writer_loop(); });
+  w->writer_ = std::thread([p = w.get()] {
+    name_this_thread("keel-log");
+    p->writer_loop();
+  });
   return w;
 }
 

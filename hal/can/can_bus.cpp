@@ -9,6 +9,7 @@
 #include <ctime>
 
 #include "hal/can/candump.hpp"
+#include "kernel/thread_name.hpp"
 
 namespace keel::hal {
 namespace {
@@ -59,7 +60,10 @@ bool CanBus::open(std::string& error) {
 void CanBus::start() {
   if (io_.joinable()) return;
   stop_.store(false);
-  io_ = std::thread([this] { io_loop(); });
+  io_ = std::thread([this] {
+    kernel::name_this_thread("keel-can-io");
+    io_loop();
+  });
 }
 
 void CanBus::stop() {

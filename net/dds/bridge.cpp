@@ -13,6 +13,7 @@
 #include "kernel/spsc_ring.hpp"
 #include "net/dds/participant.hpp"
 #include "net/dds/samples.hpp"
+#include "kernel/thread_name.hpp"
 
 namespace keel::net::dds {
 namespace {
@@ -240,8 +241,14 @@ std::unique_ptr<Bridge> Bridge::create(const DdsConfig& cfg, const Feeds& feeds,
 void Bridge::freeze() {
   if (impl_->started) return;
   impl_->started = true;
-  impl_->pub_thread = std::thread([this] { impl_->pub_loop(); });
-  impl_->sub_thread = std::thread([this] { impl_->sub_loop(); });
+  impl_->pub_thread = std::thread([this] {
+    kernel::name_this_thread("keel-dds-pub");
+    impl_->pub_loop();
+  });
+  impl_->sub_thread = std::thread([this] {
+    kernel::name_this_thread("keel-dds-sub");
+    impl_->sub_loop();
+  });
 }
 
 void Bridge::stop() {

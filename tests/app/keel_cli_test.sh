@@ -3,7 +3,7 @@
 set -u
 keel=${KEEL_BIN:?}/keel
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
-plan 46
+plan 49
 tmp=$(mktemp -d /tmp/keel-cli.XXXXXX)
 at_exit 'rm -rf "$tmp"'
 json() { /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read().strip().splitlines()[-1]); print($1)"; }
@@ -72,12 +72,21 @@ start=$(date +%s%N)
 ms=$(( ($(date +%s%N) - start) / 1000000 ))
 check "batch 60 s runs faster than real time (${ms} ms)" test $rc -eq 0 -a $ms -lt 30000
 check "batch ran 3000 ticks" test "$(json 'd["ticks"]' <"$tmp/batch")" -eq 3000
+check "batch: the realtime object is present (not requested) and CPU per phase is reported" \
+  test "$(json 'd["realtime"]["requested"] is False and d["phase_cpu"]["step"]["mean_us"] > 0 and d["cpu_sampled_ticks"] == 94' <"$tmp/batch")" = True
+check "run: resident memory and start-up time in the summary ($(json 'd["rss_mb"], d["startup_ms"]' <"$tmp/out"))" \
+  test "$(json 'd["rss_mb"] > 0 and d["peak_rss_mb"] >= d["rss_mb"] and d["startup_ms"] > 0' <"$tmp/out")" = True
 
-# SIGINT and SIGTERM stop cleanly with a summary
+# SIGINT and SIGTERM stop cleanly with a summary; the threads are named (top -H, perf).
+threads() { cat /proc/"$1"/task/*/comm 2>/dev/null | sort -u | tr '\n' ' '; }
 for sig in INT TERM; do
   "$keel" run --quiet >"$tmp/sig" 2>&1 &
   pid=$!
-  sleep 1.5
+  for _ in $(seq 600); do [[ $(threads $pid) == *keel-kernel* ]] && break; sleep 0.05; done  # until it ticks
+  if [[ $sig == INT ]]; then
+    names=$(threads $pid)
+    check "threads are named: $names" bash -c 'for t in keel-kernel keel-dis-rx keel-dis-tx keel-dds-pub keel-dds-sub; do [[ " $0 " == *" $t "* ]] || exit 1; done' "$names"
+  fi
   kill -$sig $pid
   wait $pid; rc=$?
   check "SIG$sig stops keel run cleanly (exit $rc) with a summary" test $rc -eq 0 -a "$(json '"ticks" in d' <"$tmp/sig")" = True

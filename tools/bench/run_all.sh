@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # make bench: runs keel-bench (Google Benchmark) and every tools/bench/*_bench.sh, and
-# prints each case's time with its ratio to the baseline measured in the same run.
+# prints each case's time with its ratio to the baseline measured in the same run; then
+# tools/bench/results.py writes the record, build/bench/results.json (every key figure
+# beside its floor or peer from the same run, the load average, the git revision), and
+# prints its table (KEEL_BENCH_README=1 also writes that table into README.md).
 set -euo pipefail
 bin=${1:?usage: run_all.sh BIN_DIR}
 shift
@@ -33,3 +36,7 @@ for s in "$root"/tools/bench/*_bench.sh; do
   echo "== $(basename "$s")"
   bash "$s"
 done
+echo "== results (tools/bench/results.py)"
+readme=()
+[[ -n ${KEEL_BENCH_README:-} ]] && readme=(--readme "$root/README.md")
+/usr/bin/python3 "$root/tools/bench/results.py" "$bin" "${KEEL_BUILD:-$root/build}/bench/results.json" "${readme[@]}"

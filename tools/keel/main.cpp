@@ -2,6 +2,7 @@
 // Exit codes: 0 ok, 2 usage, 3 bad configuration, 4 runtime fault (README.md).
 // The last line on stdout of run, batch and replay is one JSON summary object.
 #include <csignal>
+#include <ctime>
 #include <unistd.h>
 #include <cstdio>
 #include <iostream>
@@ -16,11 +17,19 @@
 #include "hal/realtime.hpp"
 #include "kernel/crew/auth.hpp"
 #include "kernel/status.hpp"
+#include "kernel/thread_name.hpp"
 
 namespace {
 
 using keel::ExitCode;
 std::atomic<bool> g_stop{false};
+// main()'s first instant (CLOCK_MONOTONIC, ns): start-up to the first tick is measured from it.
+int64_t g_main_entry_ns = 0;
+int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
 
 void on_signal(int) { g_stop.store(true); }
 
@@ -112,10 +121,12 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   topo.freeze();
   std::atomic<bool> rt_done{!realtime};
   std::thread kernel_thread([&] {
+    keel::kernel::name_this_thread("keel-kernel");
     if (realtime) {
       topo.realtime = keel::hal::apply_realtime(topo.config().realtime);
       rt_done.store(true, std::memory_order_release);
     }
+    topo.startup_ms = static_cast<double>(monotonic_ns() - g_main_entry_ns) / 1e6;
     topo.run(g_stop);
   });
   keel::app::StatusPrinter printer(topo.kernel(), o.quiet || progress);
@@ -370,6 +381,13 @@ int cmd_keygen(const std::string& path, const std::vector<std::string>& stations
 }  // namespace
 
 int main(int argc, char** argv) {
+  g_main_entry_ns = monotonic_ns();
+  {
+    std::string err;  // before any thread: sized stacks instead of 8 MB each (all locked)
+    if (!keel::hal::set_default_thread_stack(keel::hal::kThreadStackBytes, err)) {
+      std::cerr << "keel: warning: " << err << '\n';
+    }
+  }
   CLI::App app{"Keel: a deterministic real-time submarine simulation kernel"};
   app.require_subcommand(1);
   app.footer("Exit codes: 0 ok, 2 usage, 3 bad configuration, 4 runtime fault.");
