@@ -11,6 +11,7 @@
 #  - plan view: own ship, contacts and the torpedo's track where their positions put them
 set -uo pipefail
 source "$(dirname "$0")/../lib/tap.sh"
+plan 40  # the track, 11 pictures, 28 pixel checks
 : "${KEEL_BIN:?run through make test}"
 ROOT=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 OUT=${KEEL_BUILD:-$ROOT/build}/render-test
@@ -48,7 +49,7 @@ shot carpet-edge --state "$OUT/pd.csv" --at 40 --sea-state 3 --carpet-radius 208
 shot plan --view plan --state "$OUT/pd.csv" --at 180 --plan-range 2000 --contact "$SHIP" \
   --contact torpedo,150,90,30,80,8 --contact submarine,-600,700,60,300,4
 
-/usr/bin/python3 - "$OUT" <<'PY'
+tap_run /usr/bin/python3 - "$OUT" <<'PY'
 import json, math, sys
 import numpy as np
 from PIL import Image

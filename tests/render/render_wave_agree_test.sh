@@ -4,6 +4,7 @@
 # same points to the last bit (hex floats compared as text), for several sea states.
 set -uo pipefail
 source "$(dirname "$0")/../lib/tap.sh"
+plan 5  # four sea states and the pinned constant
 : "${KEEL_BIN:?run through make test}"
 pts=(--at 100,200,30 --at -5000.5,12345.25,86399.9 --at 0,0,0)
 for ss in 2 4 6 9; do
