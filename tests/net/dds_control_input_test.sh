@@ -36,7 +36,9 @@ sys.exit(1)' "$2"
 rudder_deg() { /usr/bin/python3 -c 'import json, math, sys; print("%.4f" % math.degrees(json.loads(sys.stdin.read())["rudder_rad"]))'; }
 
 before=$(until_sample vehicle_state 'True' | rudder_deg)
-panel --station 2 --claim helmsman --role helmsman --set rudder_deg=10 --heartbeat-for 600 >"$T/p1.jsonl" 2>"$T/p1.err" &
+# Started directly (not through the function): $! must be keel-panel itself, for the signal.
+"$KEEL_BIN/keel-panel" --key-file "$T/keys.toml" --wait "$bound_s" --station 2 --claim helmsman --role helmsman \
+  --set rudder_deg=10 --heartbeat-for 600 >"$T/p1.jsonl" 2>"$T/p1.err" &
 p1=$!
 DDS_PIDS+=("$p1")
 if until_sample master_state 's["holder"][0] == 2 and s["controls"][0] == 10.0' >"$T/ms1.json"; then
@@ -56,7 +58,8 @@ check "wrong-key input published" test $? -eq 0
 panel --station 9 --key 000102030405060708090a0b0c0d0e0f --role helmsman --set rudder_deg=-20 >/dev/null 2>&1
 check "unknown-station input published" test $? -eq 0
 refused='(lambda r: r.get("crew.bad_mac", 0) >= 2 and r.get("crew.unknown_station", 0) >= 1)({x["reason"]: x["count"] for x in s["refusals"]})'
-check "health topic reports the refusals (crew.bad_mac 2, crew.unknown_station 1)" until_sample health "$refused"
+until_sample health "$refused" >"$T/health.json"
+check "health topic reports the refusals (crew.bad_mac 2, crew.unknown_station 1)" test -s "$T/health.json"
 until_sample master_state 'True' >"$T/ms2.json"
 check "after the refused inputs the rudder order is still 10 and station 2 still holds the helm" /usr/bin/python3 -c '
 import json, sys; m = json.loads(open(sys.argv[1]).read()); sys.exit(not (m["controls"][0] == 10.0 and m["holder"][0] == 2))' "$T/ms2.json"
