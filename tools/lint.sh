@@ -35,14 +35,15 @@ for f in "${files[@]}"; do
   [[ -f $cache/$(key_of "$f") ]] || todo+=("$f")
 done
 log=$(mktemp)
-printf '%s\n' "${todo[@]}" | grep . | xargs -P "$(nproc)" -I{} sh -c \
-  'clang-tidy --quiet "$1" -- "$@" >"$0.$(echo "$1" | tr / _)" 2>&1 || echo "$1" >>"$0.failed"' \
-  "$log" {} "${flags[@]}"
+# Each file's pass is cached as soon as it passes (an interrupted run keeps what it did).
+export KEEL_LINT_LOG=$log KEEL_LINT_CACHE=$cache KEEL_LINT_FLAGS="${flags[*]}"
+for f in "${todo[@]}"; do printf '%s\n%s\n' "$f" "$(key_of "$f")"; done | xargs -r -d '\n' -n 2 -P "$(nproc)" sh -c \
+  'if clang-tidy --quiet "$0" -- $KEEL_LINT_FLAGS >"$KEEL_LINT_LOG.$(echo "$0" | tr / _)" 2>&1; then
+     touch "$KEEL_LINT_CACHE/$1"; else echo "$0" >>"$KEEL_LINT_LOG.failed"; fi'
 if [[ -s $log.failed ]]; then
   for f in "$log".*; do [[ $f == "$log.failed" ]] || grep -E "(error|warning):" -A3 "$f"; done | head -80
   echo "not ok - clang-tidy: $(tr '\n' ' ' <"$log.failed")"
 else
-  for f in "${todo[@]}"; do touch "$cache/$(key_of "$f")"; done
   echo "ok - clang-tidy: ${#files[@]} files (${#todo[@]} checked, the rest unchanged since they passed)"
 fi
 rm -f "$log" "$log".*

@@ -27,8 +27,8 @@ void BM_FloorByteSwapCopy144(benchmark::State& state) {
   for (size_t i = 0; i < src.size(); ++i) src[i] = static_cast<uint8_t>(i * 7 + 1);
   for (auto _ : state) {
     // The Entity State layout: 12-byte header of 16/32-bit fields, then 64-bit positions,
-    // 32-bit velocities and angles, a 32-bit appearance, 16-bit ids: 18 words of 8 bytes
-    // swapped in the widths the fields have (here: nine 64-bit, sixteen 32-bit, eight 16-bit).
+    // 32-bit velocities and angles, a 32-bit appearance, 16-bit ids: the 144 bytes
+    // swapped in the widths the fields have (here: nine 64-bit, fourteen 32-bit, eight 16-bit).
     size_t at = 0;
     for (int k = 0; k < 9; ++k, at += 8) {
       uint64_t v;
@@ -36,7 +36,7 @@ void BM_FloorByteSwapCopy144(benchmark::State& state) {
       v = __builtin_bswap64(v);
       std::memcpy(dst.data() + at, &v, 8);
     }
-    for (int k = 0; k < 16; ++k, at += 4) {
+    for (int k = 0; k < 14; ++k, at += 4) {
       uint32_t v;
       std::memcpy(&v, src.data() + at, 4);
       v = __builtin_bswap32(v);
