@@ -19,7 +19,7 @@ script e_fail 'plan 2; ok "one"; nok "two"'
 script f_skipall 'skip_all "needs a thing this host lacks"'
 script g_python 'plan 2; tap_run /usr/bin/python3 -c "print(\"ok - p1\"); print(\"not ok - p2\")"'
 script h_bail 'plan 2; bail "a tool"; ok "never"'
-out=$(KEEL_TEST_SCRIPTS=$tmp/t "$root/tools/test/run_all.sh" "$tmp/bin" 2>&1)
+out=$(env -u KEEL_TEST_FILTER -u KEEL_TEST_UNIT_ONLY KEEL_TEST_SCRIPTS="$tmp/t" "$root/tools/test/run_all.sh" "$tmp/bin" 2>&1)
 rc=$?
 last=$(tail -n 1 <<<"$out")
 logs=$(sed -nE "s/.*\(logs in (\/tmp\/keel-test\.[A-Za-z0-9]+)\)$/\1/p" <<<"$out")
