@@ -57,6 +57,19 @@ void read_dis(config::Table& d, net::dis::DisConfig& c) {
   c.timeout_multiplier = d.number("timeout_multiplier", 1.0, 100.0, c.timeout_multiplier);
   c.remote_capacity = static_cast<uint32_t>(d.integer("remote_capacity", 10'000, 1 << 20, c.remote_capacity));
   c.max_pdus_per_tick = static_cast<uint32_t>(d.integer("max_pdus_per_tick", 1, 4096, c.max_pdus_per_tick));
+  if (d.has("simulation_manager")) {
+    const std::vector<double> m = d.numbers("simulation_manager", 2, 2, 1, 65535);
+    if (m.size() == 2 && (m[0] != std::floor(m[0]) || m[1] != std::floor(m[1]) || m[0] > 65534)) {
+      d.error("simulation_manager", "[site, application] of the simulation manager: site 1..65534, "
+                                    "application 1..65535 (65535: any application of that site)");
+    } else if (m.size() == 2) {
+      c.siman_manager_set = true;
+      c.siman_site = static_cast<uint16_t>(m[0]);
+      c.siman_application = static_cast<uint16_t>(m[1]);
+    }
+  }
+  c.resync_s = d.number("resync_s", 0.05, 3600.0, c.resync_s);
+  c.resync_updates = static_cast<uint32_t>(d.integer("resync_updates", 1, 100, c.resync_updates));
   c.mode = static_cast<TransportMode>(d.choice("mode", {"unicast", "broadcast", "multicast"}, 0));
   const std::string address = d.string("address", "127.0.0.1:3000");
   if (!net::dis::parse_endpoint(address, c.destination)) {

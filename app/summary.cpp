@@ -4,12 +4,14 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <system_error>
 
 #include <nlohmann/json.hpp>
 
 #include "app/vehicle_setup.hpp"
 #include "config/scenario.hpp"
 #include "net/dis/dis_component.hpp"
+#include "net/dis/text.hpp"
 #include "net/dis/udp_transport.hpp"
 #include "config/vehicle_loader.hpp"
 
@@ -64,6 +66,13 @@ void StatusPrinter::poll(bool final) {
       }
     }
   }
+  // An input log the disk refuses is an alarm now (not at exit), even with --quiet.
+  if (alarms_ != nullptr && alarms_->has(kernel::kIoAlarmLogWrite) && !log_alarm_shown_) {
+    log_alarm_shown_ = true;
+    std::cerr << "keel: ALARM: input log write failed ("
+              << std::generic_category().message(alarms_->log_errno.load(std::memory_order_relaxed))
+              << "): records are being dropped and counted; the run goes on, the log will replay as partial\n";
+  }
   if (quiet_) return;
   const int64_t now = wall_ns();
   if (last_print_ns_ == 0) last_print_ns_ = now;
@@ -71,7 +80,11 @@ void StatusPrinter::poll(bool final) {
   last_print_ns_ = now;
   kernel::StatusSnapshot s;
   if (k_.status().read(s) == 0) return;
-  std::cerr << status_line(s) << '\n';
+  std::string line = status_line(s);
+  if (alarms_ != nullptr && alarms_->has(kernel::kIoAlarmLogWrite)) {
+    line += " | LOG WRITE FAILED, dropped " + std::to_string(alarms_->log_dropped_records.load(std::memory_order_relaxed));
+  }
+  std::cerr << line << '\n';
 }
 
 namespace {
@@ -107,6 +120,8 @@ void add_dis(nlohmann::ordered_json& j, Topology& topo) {
   d["own_echoes"] = st.own_echoes;
   d["other_exercise"] = st.other_exercise;
   d["out_of_order"] = st.out_of_order;
+  d["resynced"] = table.resynced();
+  d["siman_refused"] = st.siman_refused;
   d["timed_out"] = table.timed_out();
   d["siman_not_addressed"] = st.siman_not_addressed;
   d["freezes"] = st.freezes;
@@ -130,7 +145,9 @@ void add_dis(nlohmann::ordered_json& j, Topology& topo) {
   for (size_t i = 0; i < table.size() && i < 32; ++i) {
     const net::dis::RemoteEntity& e = table[i];
     list.push_back({{"id", {e.id.site, e.id.application, e.id.entity}},
-                    {"marking", std::string(e.marking.view())},
+                    {"marking", net::dis::printable_marking(e.marking)},  // wire text: escaped
+                    {"marking_charset", e.marking.charset},
+                    {"marking_charset_name", net::dis::marking_charset_name(e.marking.charset)},
                     {"type", {e.type.kind, e.type.domain, e.type.country, e.type.category, e.type.subcategory,
                               e.type.specific, e.type.extra}},
                     {"ecef_m", {e.pos_ecef_m.x(), e.pos_ecef_m.y(), e.pos_ecef_m.z()}},
@@ -194,8 +211,14 @@ std::string summary_json(Topology& topo) {
   if (auto* v = topo.verifier()) {
     j["replay_checked_ticks"] = v->checked_ticks();
     j["replay_diverged"] = v->diverged();
+    // A log cut short replays its complete ticks; the summary says so and where it ended.
+    j["replay_partial"] = !v->log().complete;
+    if (!v->log().end_note.empty()) j["replay_log_end"] = v->log().end_note;
   }
-  if (auto* log = topo.log()) j["log_dropped_records"] = log->dropped_records();
+  if (auto* log = topo.log()) {
+    j["log_dropped_records"] = log->dropped_records();
+    j["log_write_failed"] = log->write_failed();
+  }
   add_dis(j, topo);
   {
     namespace crew = kernel::crew;
@@ -228,6 +251,7 @@ std::string summary_json(Topology& topo) {
     if (m.alarms & crew::kAlarmAutohelmEngaged) alarms.push_back("autohelm_engaged");
     if (m.alarms & crew::kAlarmBenchMode) alarms.push_back("bench_mode");
     if (m.alarms & crew::kAlarmNoKeys) alarms.push_back("no_keys");
+    if (m.alarms & crew::kAlarmLogWriteFailed) alarms.push_back("log_write_failed");
     c["alarms"] = alarms;
     c["ordered"] = {{"course_deg", m.ordered_course_deg}, {"depth_m", m.ordered_depth_m},
                     {"speed_kn", m.ordered_speed_kn}};
@@ -333,7 +357,8 @@ std::string summary_json(Topology& topo) {
                     {"fault", v->fault()}};
   }
   j["state_hash"] = hex64(k.state_hash());
-  return j.dump();
+  // Every string above is ours or escaped; replace (never throw) if one ever is not.
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 std::string check_file(const std::string& path, const std::string& text, config::FileBundle& files,

@@ -13,7 +13,8 @@ namespace keel::app {
 
 class StatusPrinter {
  public:
-  StatusPrinter(kernel::Kernel& k, bool quiet) : k_(k), quiet_(quiet) {}
+  StatusPrinter(kernel::Kernel& k, bool quiet, const kernel::IoAlarms* alarms = nullptr)
+      : k_(k), quiet_(quiet), alarms_(alarms) {}
   // Prints the status line when a wall-clock second has passed (or `final`), and any
   // queued refusal events (the first kEventsPerReason per reason, then a count).
   void poll(bool final);
@@ -24,6 +25,8 @@ class StatusPrinter {
   static constexpr uint64_t kEventsPerReason = 5;
   kernel::Kernel& k_;
   bool quiet_;
+  const kernel::IoAlarms* alarms_;
+  bool log_alarm_shown_ = false;
   int64_t last_print_ns_ = 0;
   uint64_t last_events_shown_[kernel::Rejections::kMaxReasons]{};
 };

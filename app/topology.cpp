@@ -30,7 +30,9 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   }
   kernel::KernelConfig kc = cfg.kernel;
   kc.max_ticks = opt.max_ticks;
-  kc.stop_when_sources_exhausted = opt.mode == Mode::kBatch && opt.max_ticks == 0;
+  kc.max_sim_time_ns = opt.max_sim_time_ns;
+  // Replay ends with its log too: max_ticks 0 (a log with no tick) must not mean "forever".
+  kc.stop_when_sources_exhausted = (opt.mode == Mode::kBatch && opt.max_ticks == 0) || opt.mode == Mode::kReplay;
   t->kernel_ = std::make_unique<kernel::Kernel>(kc, *t->clock_);
 
   constexpr double kDeg = std::numbers::pi / 180.0;
@@ -132,6 +134,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   t->can_out_ = std::make_unique<panels_can::CanMasterOut>(cfg.can.consoles, *t->crew_, *t->can_, t->ownship_,
                                                            t->can_bus_.get());
   t->kernel_->add_component(t->can_.get());
+  t->crew_->watch_io_alarms(&t->io_alarms_);
   t->kernel_->add_component(t->crew_.get());
   // The own ship: reads the settled control positions in actuate, steps the dynamics and
   // writes ownship_ in step, before anything emits.
@@ -148,6 +151,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   if (opt.mode == Mode::kLive && cfg.dds.enabled) {
     net::dds::Feeds feeds;
     feeds.kernel = t->kernel_.get();
+    feeds.io_alarms = &t->io_alarms_;
     feeds.ownship = &t->ownship_;
     feeds.master = t->crew_->add_master_reader();
     if (t->dis_ != nullptr) feeds.remotes = &t->dis_->remote_entities();
@@ -178,7 +182,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   if (!opt.log_path.empty()) {
     std::string err;
     t->log_ = kernel::InputLogWriter::open(opt.log_path, files.serialize(cfg.effective_text),
-                                           opt.mode != Mode::kLive, err);
+                                           opt.mode != Mode::kLive, err, &t->io_alarms_);
     if (!t->log_) {
       diag.error(opt.log_path, 0, "", err);
       return nullptr;

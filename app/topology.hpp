@@ -40,6 +40,7 @@ enum class Mode { kLive, kBatch, kReplay };
 struct RunOptions {
   Mode mode = Mode::kLive;
   uint64_t max_ticks = 0;        // 0: until stopped (live) or until the inputs end
+  int64_t max_sim_time_ns = 0;   // 0: no limit; live --duration (simulated time: frozen ticks do not count)
   std::string log_path;          // record an input log here ("" = none)
   const kernel::InputLog* replay = nullptr;  // kReplay: the log to re-run
   const config::Scenario* scenario = nullptr;  // kBatch: timed orders from a scenario file
@@ -57,6 +58,8 @@ class Topology {
   kernel::Kernel& kernel() noexcept { return *kernel_; }
   kernel::Clock& clock() noexcept { return *clock_; }
   kernel::InputLogWriter* log() noexcept { return log_.get(); }
+  // I/O alarms (input log write failure): shown, never hashed.
+  const kernel::IoAlarms& io_alarms() const noexcept { return io_alarms_; }
   kernel::ReplayVerifier* verifier() noexcept { return verifier_.get(); }
   // DIS (nullptr when [dis] enabled = false); its transport exists in live runs only.
   net::dis::DisComponent* dis() noexcept { return dis_; }
@@ -89,6 +92,8 @@ class Topology {
 
  private:
   Topology() = default;
+  // Declared first, destroyed last: the log writer, DDS bridge and crew hold pointers to it.
+  kernel::IoAlarms io_alarms_;
   RunConfig cfg_;
   RunOptions opt_;
   std::unique_ptr<kernel::Clock> clock_;

@@ -5,6 +5,7 @@ namespace keel::app {
 std::optional<config::VehicleFile> load_vehicle_file(const std::string& path, config::FileBundle& files,
                                                      config::Diagnostics& diag, bool* embedded) {
   auto text = files.get(path);
+  const std::string why = text ? std::string() : files.last_error();
   if (embedded) *embedded = false;
   if (!text) {
     for (size_t i = 0; i < kEmbeddedVehicleCount; ++i) {
@@ -19,7 +20,7 @@ std::optional<config::VehicleFile> load_vehicle_file(const std::string& path, co
   if (!text) {
     std::string shipped;
     for (size_t i = 0; i < kEmbeddedVehicleCount; ++i) shipped += std::string(i ? ", " : "") + kEmbeddedVehicles[i].path;
-    diag.error(path, 0, "", "cannot read vehicle file (shipped: " + shipped + ")");
+    diag.error(path, 0, "", "cannot read vehicle file: " + why + " (shipped: " + shipped + ")");
     return std::nullopt;
   }
   return config::load_vehicle(*text, path, diag);

@@ -7,6 +7,8 @@
 #define TOML_EXCEPTIONS 0
 #include <toml++/toml.h>
 
+#include "kernel/regular_file.hpp"
+
 namespace keel::config {
 
 void Diagnostics::error(std::string_view file, uint32_t line, std::string_view key,
@@ -32,12 +34,17 @@ std::string Diagnostics::text() const {
   return out;
 }
 
+std::optional<std::string> read_file(const std::string& path, std::string& error) {
+  std::string text;
+  if (!kernel::read_regular_file(path, kernel::kMaxTextFileBytes, "a configuration file", text, error)) {
+    return std::nullopt;
+  }
+  return text;
+}
+
 std::optional<std::string> read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string error;
+  return read_file(path, error);
 }
 
 namespace {
@@ -90,9 +97,10 @@ std::unique_ptr<Document> Document::parse_text(std::string text, const std::stri
 }
 
 std::unique_ptr<Document> Document::parse_file(const std::string& path, Diagnostics& diag) {
-  auto text = read_file(path);
+  std::string why;
+  auto text = read_file(path, why);
   if (!text) {
-    diag.error(path, 0, "", "cannot read file");
+    diag.error(path, 0, "", why);
     return nullptr;
   }
   return parse_text(std::move(*text), path, diag);
@@ -520,8 +528,11 @@ std::optional<std::string> FileBundle::get(const std::string& path) {
   for (const auto& [p, text] : files_) {
     if (p == path) return text;
   }
-  if (replay_) return std::nullopt;
-  auto text = read_file(path);
+  if (replay_) {
+    last_error_ = "not in the recorded files";
+    return std::nullopt;
+  }
+  auto text = read_file(path, last_error_);
   if (text) files_.emplace_back(path, *text);
   return text;
 }

@@ -121,8 +121,12 @@ class Document {
   Diagnostics* diag_ = nullptr;
 };
 
-// Reads a whole file; nullopt when unreadable.
+// Reads a whole file; nullopt when unreadable. Only regular files of at most
+// kernel::kMaxTextFileBytes (kernel/regular_file.hpp): /dev/zero, a named pipe or a
+// directory is refused, never read. The second form says why ("PATH: is a named pipe
+// (FIFO), not a regular file").
 std::optional<std::string> read_file(const std::string& path);
+std::optional<std::string> read_file(const std::string& path, std::string& error);
 
 }  // namespace keel::config
 
@@ -139,6 +143,8 @@ class FileBundle {
  public:
   // Live: reads from disk and remembers the text. Replay: serves the remembered text.
   std::optional<std::string> get(const std::string& path);
+  // Why the last get() found nothing ("is a named pipe (FIFO), not a regular file", ...).
+  [[nodiscard]] const std::string& last_error() const noexcept { return last_error_; }
   void set_replay(bool replay) noexcept { replay_ = replay; }
   // Records a text obtained elsewhere (a compiled-in default) under `path`.
   void put(const std::string& path, const std::string& text);
@@ -149,6 +155,7 @@ class FileBundle {
  private:
   bool replay_ = false;
   std::vector<std::pair<std::string, std::string>> files_;
+  std::string last_error_;
 };
 
 }  // namespace keel::config

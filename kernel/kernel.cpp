@@ -49,6 +49,7 @@ void Kernel::freeze() {
 bool Kernel::finished() const noexcept {
   if (stop_requested_) return true;
   if (cfg_.max_ticks != 0 && stats_.ticks >= cfg_.max_ticks) return true;
+  if (cfg_.max_sim_time_ns > 0 && sim_time_ns_ >= cfg_.max_sim_time_ns) return true;
   if (cfg_.stop_when_sources_exhausted) {
     for (const InputSource* s : sources_) {
       if (!s->exhausted()) return false;

@@ -42,6 +42,8 @@ struct KernelConfig {
   uint32_t max_catchup_ticks = 3;
   uint64_t max_ticks = 0;              // 0: until stopped
   bool stop_when_sources_exhausted = false;  // batch and replay: end with the scenario/log
+  int64_t max_sim_time_ns = 0;         // 0: no limit; else stop once simulated time reaches it
+                                       // (frozen ticks do not advance it: --duration)
 };
 
 // Empty when valid; otherwise what is wrong.
@@ -82,8 +84,8 @@ class Kernel final : public KernelControl {
   void freeze();
 
   // Run phase: runs ticks on the calling thread (it becomes the kernel thread) until
-  // `stop` is set, max_ticks is reached, a component requests a stop, or (batch/replay)
-  // every source is exhausted.
+  // `stop` is set, max_ticks or max_sim_time_ns is reached, a component requests a stop,
+  // or (batch/replay) every source is exhausted.
   void run(const std::atomic<bool>& stop) noexcept;
   // Runs exactly one tick now, with no deadline handling (unit tests of components).
   // Its allocations count in allocs_after_freeze() like run()'s.

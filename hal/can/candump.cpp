@@ -1,6 +1,9 @@
 #include "hal/can/candump.hpp"
 
 #include <fstream>
+#include <sstream>
+
+#include "kernel/regular_file.hpp"
 
 namespace keel::hal {
 namespace {
@@ -230,11 +233,12 @@ std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::stri
 }
 
 bool read_candump_file(const std::string& path, std::vector<CandumpRecord>& out, std::string& error) {
-  std::ifstream in(path);
-  if (!in) {
-    error = path + ": cannot read file";
+  std::string text, why;
+  if (!kernel::read_regular_file(path, kernel::kMaxCandumpFileBytes, "a candump capture", text, why)) {
+    error = path + ": " + why;
     return false;
   }
+  std::istringstream in(text);
   std::string line;
   uint32_t n = 0;
   while (std::getline(in, line)) {

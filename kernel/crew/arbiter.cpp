@@ -491,6 +491,8 @@ void Arbiter::emit(const TickContext& ctx) noexcept {
   if (autohelm_engaged_) alarms |= kAlarmAutohelmEngaged;
   if (cfg_.bench_mode) alarms |= kAlarmBenchMode;
   if (!cfg_.keys_loaded) alarms |= kAlarmNoKeys;
+  // I/O alarms are shown, never hashed (the master state is not part of the state hash).
+  if (io_alarms_ != nullptr && io_alarms_->has(kIoAlarmLogWrite)) alarms |= kAlarmLogWriteFailed;
   m.alarms = alarms;
   m.lost_station = lost_station_;
   m.station_count = static_cast<uint8_t>(station_count_);

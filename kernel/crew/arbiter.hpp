@@ -98,6 +98,8 @@ class Arbiter final : public Component {
   [[nodiscard]] const CrewConfig& config() const noexcept { return cfg_; }
   [[nodiscard]] const Mailbox<MasterState>& master() const noexcept { return master_box_; }
   [[nodiscard]] const MasterState& last_master() const noexcept { return master_; }
+  // Configure: I/O alarms to show in the master state (kAlarmLogWriteFailed); may be null.
+  void watch_io_alarms(const IoAlarms* a) noexcept { io_alarms_ = a; }
   [[nodiscard]] uint64_t stations_lost() const noexcept { return stations_lost_; }
   [[nodiscard]] uint64_t handovers() const noexcept { return handovers_; }
   // Ticks on which no station held Helmsman (the autohelm steered).
@@ -105,6 +107,7 @@ class Arbiter final : public Component {
   [[nodiscard]] uint64_t ticks_autohelm() const noexcept { return ticks_autohelm_; }
 
  private:
+  const IoAlarms* io_alarms_ = nullptr;
   struct Station {
     StationId id = kNoStation;
     int64_t last_seen_ns = 0;

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "kernel/control_fields.hpp"
+#include "kernel/io_alarms.hpp"
 #include "kernel/crew/auth.hpp"
 #include "kernel/crew/roles.hpp"
 
@@ -23,6 +24,7 @@ enum Alarm : uint32_t {
   kAlarmAutohelmEngaged = 1u << 2,   // the autohelm owns the helm fields
   kAlarmBenchMode = 1u << 3,         // authentication is off (bench mode)
   kAlarmNoKeys = 1u << 4,            // no key file: only the scenario station can act
+  kAlarmLogWriteFailed = 1u << 5,    // the input log cannot be written (an I/O alarm, not hashed)
 };
 
 struct StationStatus {

@@ -152,7 +152,7 @@ struct Bridge::Impl {
         k.application = static_cast<uint16_t>((it->first >> 16) & 0xffffU);
         k.entity = static_cast<uint16_t>(it->first & 0xffffU);
         const dds_entity_t w = writers[idx(Topic::kRemoteEntities)];
-        if (dds_writedispose(w, &k) != DDS_RETCODE_OK) write_errors.fetch_add(1, std::memory_order_relaxed);
+        if (dds_dispose(w, &k) != DDS_RETCODE_OK) write_errors.fetch_add(1, std::memory_order_relaxed);
         (void)dds_unregister_instance(w, &k);
         remote_disposed.fetch_add(1, std::memory_order_relaxed);
         it = remote_seen.erase(it);
@@ -298,6 +298,10 @@ void Bridge::emit(const kernel::TickContext& ctx) noexcept {
     io.write_errors = m.write_errors.load(std::memory_order_relaxed);
     io.control_received = m.control_received.load(std::memory_order_relaxed);
     io.control_dropped = m.control_dropped.load(std::memory_order_relaxed);
+    if (m.feeds.io_alarms != nullptr) {
+      io.log_write_failed = m.feeds.io_alarms->has(kernel::kIoAlarmLogWrite);
+      io.log_dropped_records = m.feeds.io_alarms->log_dropped_records.load(std::memory_order_relaxed);
+    }
     fill_health(*m.feeds.kernel, ctx, io, m.health_scratch);
     m.health_ring.push(m.health_scratch);
     ++m.handed_off[idx(Topic::kHealth)];

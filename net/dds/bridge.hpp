@@ -5,7 +5,7 @@
 //  - Configure (create): participant, topics, writers and the ControlInput reader (may
 //    allocate, may fail: the error names the topic and Cyclone's return code).
 //  - freeze(): starts two I/O threads. "dds-pub" waits on an eventfd, pops the hand-off
-//    rings and calls dds_write / dds_writedispose (Cyclone allocates there, which is why
+//    rings and calls dds_write / dds_dispose (Cyclone allocates there, which is why
 //    it is not the kernel thread). "dds-sub" waits on a waitset for ControlInput samples,
 //    encodes each as raw bytes (net/dds/control_wire.hpp) into an SPSC ring.
 //  - emit (kernel thread, every tick, last component): copies the feeds into fixed-size
@@ -44,6 +44,7 @@ namespace keel::net::dds {
 struct Feeds {
   const kernel::OwnShip* ownship = nullptr;  // written by the vehicle component each tick
   const kernel::Kernel* kernel = nullptr;    // tick statistics and refusals (health)
+  const kernel::IoAlarms* io_alarms = nullptr;  // input-log failure and drops (health)
   // The crew master state: a ring the arbiter pushes every tick (Arbiter::add_master_reader);
   // dds-pub is its consumer and publishes at master_state_hz and on every change.
   kernel::crew::MasterRing* master = nullptr;

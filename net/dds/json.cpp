@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <string>
 
+#include "net/dis/text.hpp"
+
 namespace keel::net::dds {
 namespace {
 
@@ -117,7 +119,8 @@ J to_json(const RemoteEntityMsg& m) {
   j["entity_specific"] = m.entity_specific;
   j["entity_extra"] = m.entity_extra;
   j["marking_charset"] = m.marking_charset;
-  j["marking"] = text(m.marking);
+  j["marking"] = dis::printable_text(m.marking);  // wire text: escaped (invalid UTF-8 -> \xNN)
+  j["marking_charset_name"] = dis::marking_charset_name(m.marking_charset);
   j["appearance"] = m.appearance;
   j["capabilities"] = m.capabilities;
   j["dr_algorithm"] = m.dr_algorithm;
@@ -135,6 +138,15 @@ J to_json(const RemoteEntityMsg& m) {
   j["dr_velocity_mps"] = arr(m.dr_velocity_mps);
   j["dr_accel_mps2"] = arr(m.dr_accel_mps2);
   j["dr_rate_body_rps"] = arr(m.dr_rate_body_rps);
+  return j;
+}
+
+J disposal_json(const RemoteEntityMsg& m, bool disposed) {
+  J j;
+  j[disposed ? "disposed" : "unregistered"] = true;
+  j["site"] = m.site;
+  j["application"] = m.application;
+  j["entity"] = m.entity;
   return j;
 }
 
@@ -180,6 +192,8 @@ J to_json(const KernelHealthMsg& m) {
   j["dds_write_errors"] = m.dds_write_errors;
   j["dds_control_received"] = m.dds_control_received;
   j["dds_control_dropped"] = m.dds_control_dropped;
+  j["log_write_failed"] = m.log_write_failed;
+  j["log_dropped_records"] = m.log_dropped_records;
   return j;
 }
 

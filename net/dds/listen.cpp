@@ -23,8 +23,18 @@ uint64_t take_all(dds_entity_t reader, const std::function<void(const std::strin
     if (n <= 0) break;
     for (int32_t i = 0; i < n && (budget == 0 || n_out < budget); ++i) {
       const auto k = static_cast<size_t>(i);
-      if (!infos[k].valid_data) continue;  // disposals and unregistrations carry no data
-      on_sample(to_json(samples[k]).dump());
+      constexpr auto kReplace = nlohmann::ordered_json::error_handler_t::replace;
+      // A disposal (dds_dispose: no data; dds_writedispose: "valid" data with the fields
+      // zeroed) is printed as a disposal with its key, never as a sample at ECEF 0,0,0.
+      // A bare unregistration without data (the writer let go) is not printed.
+      const bool disposed = infos[k].instance_state == DDS_IST_NOT_ALIVE_DISPOSED;
+      if (disposed) {
+        on_sample(disposal_json(samples[k], true).dump(-1, ' ', false, kReplace));
+        ++n_out;
+        continue;
+      }
+      if (!infos[k].valid_data) continue;
+      on_sample(to_json(samples[k]).dump(-1, ' ', false, kReplace));
       ++n_out;
     }
   }

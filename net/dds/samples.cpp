@@ -62,7 +62,8 @@ void fill_master_state(const kernel::crew::MasterState& s, MasterStateMsg& o) no
                     crew::kAlarmInputsRefused == keel_msgs_msg_MasterState_Constants_ALARM_INPUTS_REFUSED &&
                     crew::kAlarmAutohelmEngaged == keel_msgs_msg_MasterState_Constants_ALARM_AUTOHELM_ENGAGED &&
                     crew::kAlarmBenchMode == keel_msgs_msg_MasterState_Constants_ALARM_BENCH_MODE &&
-                    crew::kAlarmNoKeys == keel_msgs_msg_MasterState_Constants_ALARM_NO_KEYS,
+                    crew::kAlarmNoKeys == keel_msgs_msg_MasterState_Constants_ALARM_NO_KEYS &&
+                    crew::kAlarmLogWriteFailed == keel_msgs_msg_MasterState_Constants_ALARM_LOG_WRITE_FAILED,
                 "alarm bits");
   o.tick = s.tick;
   o.t_sample_ns = s.t_sample_ns;
@@ -218,6 +219,8 @@ void fill_health(const kernel::Kernel& k, const kernel::TickContext& ctx, const 
   o.dds_write_errors = io.write_errors;
   o.dds_control_received = io.control_received;
   o.dds_control_dropped = io.control_dropped;
+  o.log_write_failed = io.log_write_failed;
+  o.log_dropped_records = io.log_dropped_records;
 }
 
 void to_fields(const ControlInputMsg& in, ControlInputFields& out) noexcept {

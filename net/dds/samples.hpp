@@ -45,6 +45,8 @@ void fill_remote_entity(const RemoteRecord& r, RemoteEntityMsg& out) noexcept;
 struct IoCounters {
   uint64_t written = 0, ring_dropped = 0, write_errors = 0, control_received = 0,
            control_dropped = 0;
+  bool log_write_failed = false;
+  uint64_t log_dropped_records = 0;
 };
 void fill_health(const kernel::Kernel& k, const kernel::TickContext& ctx, const IoCounters& io,
                  KernelHealthMsg& out) noexcept;

@@ -36,6 +36,18 @@ struct DisConfig {
   double timeout_multiplier = 2.4;  // remote entities dropped after multiplier x heartbeat
   uint32_t remote_capacity = 10'000;
   uint32_t max_pdus_per_tick = 1024;  // drain bound: a flood waits in the ring (then drops)
+  // Simulation management (Stop/Freeze, Start/Resume) is honoured only from the configured
+  // simulation manager ([dis] simulation_manager = [site, application]; application 65535:
+  // any application of that site). Unset: every such PDU is refused (dis.siman_refused).
+  bool siman_manager_set = false;
+  uint16_t siman_site = 0;
+  uint16_t siman_application = 0;
+  // Out-of-order filter (entity_table.hpp): a PDU behind an entity's last accepted one is
+  // taken anyway once resync_s has passed with no accepted update, or when it is the
+  // resync_updates-th consecutive PDU of a consistent earlier timeline (a restarted peer,
+  // or one forged PDU far ahead).
+  double resync_s = 1.0;
+  uint32_t resync_updates = 3;
 
   TransportMode mode = TransportMode::kUnicast;
   Endpoint destination{0x7F000001, 3000};

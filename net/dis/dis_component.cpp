@@ -31,13 +31,16 @@ DisComponent::DisComponent(const DisConfig& cfg, const kernel::OwnShip& own, con
       own_(own),
       rej_(rejections),
       sink_(sink),
-      table_(cfg.remote_capacity, static_cast<int64_t>(cfg.timeout_multiplier * cfg.heartbeat_s * 1e9), origin),
+      table_(cfg.remote_capacity, static_cast<int64_t>(cfg.timeout_multiplier * cfg.heartbeat_s * 1e9), origin,
+             static_cast<int64_t>(cfg.resync_s * 1e9), cfg.resync_updates),
       own_entity_(cfg) {
   for (size_t i = 0; i < kErrorCount; ++i) {
     const std::string_view n = reason_name(static_cast<Error>(i));
     if (!n.empty()) reason_ids_[i] = rejections.reason(n);
   }
   table_full_id_ = rejections.reason("dis.table_full");
+  out_of_bounds_id_ = rejections.reason("dis.out_of_bounds");
+  siman_refused_id_ = rejections.reason("dis.siman_refused");
   frozen_behavior_ = kDefaultFrozenBehavior;
 }
 
@@ -78,6 +81,18 @@ void DisComponent::handle_pdu(Error e, const AnyPdu& p, const kernel::TickContex
   if (e != Error::kOk) {
     ++stats_.refused;
     rej_.count(reason_ids_[static_cast<size_t>(e)], ctx.tick, p.header.type, detail_of(e));
+    return;
+  }
+  std::string_view bad_field;
+  switch (static_cast<PduType>(p.header.type)) {
+    case PduType::kEntityState: bad_field = out_of_bounds_field(p.entity_state); break;
+    case PduType::kFire: bad_field = out_of_bounds_field(p.fire); break;
+    case PduType::kDetonation: bad_field = out_of_bounds_field(p.detonation); break;
+    default: break;
+  }
+  if (!bad_field.empty()) {
+    ++stats_.refused;
+    rej_.count(out_of_bounds_id_, ctx.tick, p.header.type, bad_field);
     return;
   }
   ++stats_.received_by_type[p.header.type];
@@ -125,13 +140,27 @@ void DisComponent::handle_siman(const AnyPdu& p, const kernel::TickContext& ctx)
     ++stats_.siman_not_addressed;
     return;
   }
+  // Opt-in: only the configured simulation manager may freeze or resume Keel (DIS has no
+  // authentication; docs/decisions/dis-002-wire-trust.md). Refused without an Acknowledge.
+  const bool from_manager = cfg_.siman_manager_set && from.site == cfg_.siman_site &&
+                            (cfg_.siman_application == kAllApplications || from.application == cfg_.siman_application);
+  if (!from_manager) {
+    ++stats_.siman_refused;
+    rej_.count(siman_refused_id_, ctx.tick, p.header.type,
+               cfg_.siman_manager_set ? "not from [dis] simulation_manager" : "no [dis] simulation_manager configured");
+    return;
+  }
   if (ctx.control) ctx.control->request_freeze(stop);
   if (stop) {
     ++stats_.freezes;
     frozen_behavior_ = p.stop_freeze.frozen_behavior;
+    resume_pending_ = false;
   } else {
     ++stats_.resumes;
-    frozen_behavior_ = kDefaultFrozenBehavior;
+    // The kernel resumes at the next tick: until then this tick is still frozen, and the
+    // frozen behaviour in force still applies (with transmit clear, nothing is sent; the
+    // first Entity State after the resume carries no frozen bit).
+    resume_pending_ = true;
   }
   Acknowledge a;
   a.header = header_now(ctx.sim_time_ns);
@@ -151,6 +180,10 @@ void DisComponent::step(const kernel::TickContext& ctx) noexcept {
 }
 
 void DisComponent::emit(const kernel::TickContext& ctx) noexcept {
+  if (resume_pending_ && !ctx.frozen) {
+    frozen_behavior_ = kDefaultFrozenBehavior;
+    resume_pending_ = false;
+  }
   if (!cfg_.enabled) return;
   if (ctx.frozen && (frozen_behavior_ & kTransmitUpdates) == 0) return;
   const int64_t tick_time_ns = static_cast<int64_t>(ctx.tick) * ctx.dt_ns;
@@ -221,6 +254,8 @@ void DisComponent::hash_state(kernel::StateHasher& h) const noexcept {
   h.u64(stats_.fire_sent);
   h.u64(stats_.detonation_sent);
   h.u64(frozen_behavior_);
+  h.boolean(resume_pending_);
+  h.u64(stats_.siman_refused);
   h.u64(next_event_);
 }
 

@@ -6,12 +6,14 @@
 //  - kDisPdu inputs (one UDP datagram each, possibly several bundled PDUs): decoded in
 //    on_input. Entity State of the configured exercise from other entities fills the remote
 //    entity table (own echoes and other exercises are ignored and counted); Stop/Freeze and
-//    Start/Resume addressed to this simulation (or to all) freeze/resume the kernel through
+//    Start/Resume addressed to this simulation (or to all) from the configured simulation
+//    manager (else refused: dis.siman_refused) freeze/resume the kernel through
 //    KernelControl::request_freeze and are acknowledged (Acknowledge PDU, able to comply);
 //    Fire and Detonation from others are decoded and counted (for the weapons issue); Set
 //    Data, Data and Comment are decoded (records checked) and counted; any other type is
 //    skipped and counted by type. Malformed PDUs are refused by reason (dis.truncated,
-//    dis.length_mismatch, dis.count_overrun, dis.unknown_version, dis.non_finite) and
+//    dis.length_mismatch, dis.count_overrun, dis.unknown_version, dis.non_finite, and
+//    dis.out_of_bounds for values outside physical bounds, naming the field) and
 //    change nothing else; a new entity with the table full is refused (dis.table_full).
 //  - kernel::OwnShip (read in emit): the own ship's true state, written by the vehicle.
 // Outputs (emit): the own ship's Entity State when OwnEntity says so (thresholds, heartbeat,
@@ -47,6 +49,7 @@ struct DisStats {
   uint64_t entity_updates = 0;
   uint64_t out_of_order = 0;
   uint64_t siman_not_addressed = 0;
+  uint64_t siman_refused = 0;  // addressed to us, but not from [dis] simulation_manager
   uint64_t freezes = 0, resumes = 0, acks_sent = 0;
   uint64_t fire_received = 0, detonation_received = 0;
   uint64_t datum_pdus = 0, datum_bytes = 0;
@@ -119,7 +122,10 @@ class DisComponent final : public kernel::Component {
   std::array<uint8_t, kMaxPduBytes> tx_buf_{};
   std::array<kernel::ReasonId, kErrorCount> reason_ids_{};
   kernel::ReasonId table_full_id_ = 0;
+  kernel::ReasonId out_of_bounds_id_ = 0;
+  kernel::ReasonId siman_refused_id_ = 0;
   uint8_t frozen_behavior_ = 0;  // of the Stop/Freeze in force
+  bool resume_pending_ = false;  // Start/Resume taken; the kernel resumes at the next tick
   uint16_t next_event_ = 1;
   int64_t t_now_ns_ = 0;
 };

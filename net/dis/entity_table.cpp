@@ -16,13 +16,20 @@ uint64_t mix(uint64_t x) noexcept {  // splitmix64 finaliser
   x ^= x >> 31;
   return x;
 }
+// True when DIS timestamp `ts` is behind `ref` by less than half an hour (relative
+// timestamps wrap every hour; units of 3600 s / 2^31 in bits 1..31).
+bool behind(uint32_t ts, uint32_t ref) noexcept {
+  const uint32_t delta = ((ts >> 1) - (ref >> 1)) & 0x7FFFFFFFu;
+  return delta > 0x40000000u;
+}
 uint64_t key(const EntityId& id) noexcept {
   return (static_cast<uint64_t>(id.site) << 32) | (static_cast<uint64_t>(id.application) << 16) | id.entity;
 }
 }  // namespace
 
-EntityTable::EntityTable(size_t capacity, int64_t timeout_ns, const dynamics::NedOrigin& origin)
-    : timeout_ns_(timeout_ns), origin_(origin) {
+EntityTable::EntityTable(size_t capacity, int64_t timeout_ns, const dynamics::NedOrigin& origin,
+                         int64_t resync_ns, uint32_t resync_updates)
+    : timeout_ns_(timeout_ns), resync_ns_(resync_ns), resync_updates_(resync_updates), origin_(origin) {
   if (capacity < 1 || capacity > kMaxCapacity) throw std::invalid_argument("entity table capacity out of range");
   entities_.resize(capacity);
   size_t slots = 1;
@@ -91,11 +98,28 @@ Status EntityTable::update(const EntityState& es, int64_t t_ns) noexcept {
     ++inserted_;
   } else {
     e = &entities_[index_[s]];
-    const uint32_t delta = ((es.header.timestamp >> 1) - (e->last_timestamp >> 1)) & 0x7FFFFFFFu;
-    if (delta > 0x40000000u) {  // behind the last one (by less than half an hour)
-      ++out_of_order_;
-      return Status::kInvalid;
+    if (behind(es.header.timestamp, e->last_timestamp)) {
+      // Out of order, or the start of another timeline (a restarted peer; or the last
+      // accepted PDU was forged far ahead). Counted; taken after a bounded wait or once the
+      // other timeline has shown resync_updates consistent PDUs.
+      const bool chain = e->alt_count > 0 && !behind(es.header.timestamp, e->alt_timestamp);
+      e->alt_count = chain ? e->alt_count + 1 : 1;
+      e->alt_timestamp = es.header.timestamp;
+      const bool waited = t_ns - e->t_update_ns >= resync_ns_;
+      kernel::StateHasher h(digest_);
+      h.u64(4);
+      h.u64(key(es.id));
+      h.i64(t_ns);
+      h.u64(es.header.timestamp);
+      h.u64(e->alt_count);
+      digest_ = h.digest();
+      if (!waited && e->alt_count < resync_updates_) {
+        ++out_of_order_;
+        return Status::kInvalid;
+      }
+      ++resynced_;
     }
+    e->alt_count = 0;
   }
   e->id = es.id;
   e->type = es.type;

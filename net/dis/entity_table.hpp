@@ -6,7 +6,10 @@
 //  - update(): inserts or refreshes an entity from a decoded ES PDU received at sim time
 //    t_ns. A new entity when the table is full is refused (returns kFull; the caller counts
 //    "dis.table_full"). An older PDU of a known entity (its relative timestamp behind the
-//    last one by less than half an hour) is ignored as out of order.
+//    last one by less than half an hour) is ignored as out of order, unless (resync) no
+//    update was accepted for resync_ns, or it is the resync_updates-th consecutive PDU of
+//    one consistent earlier timeline (each not behind the one before): a peer that
+//    restarted, or one PDU forged far ahead, never locks an entity (net/dis/README.md).
 //  - step(t_ns): dead-reckons every entity to t_ns and drops those not refreshed within the
 //    timeout (2.4 x heartbeat by default). Cost is O(count), no allocation.
 //  - Readers (periscope, weapons) see entities by index 0..size()-1 through const access;
@@ -40,6 +43,8 @@ struct RemoteEntity {
   uint32_t last_timestamp = 0;  // the last PDU's DIS timestamp
   int64_t t_update_ns = 0;      // sim time the last PDU was taken in
   uint64_t updates = 0;
+  uint32_t alt_timestamp = 0;  // the last refused (older-timeline) PDU's timestamp
+  uint32_t alt_count = 0;      // consecutive consistent refused PDUs on that timeline
   DrState dr;
   DrCache dr_cache;
   // Dead-reckoned now (after the last step()).
@@ -58,7 +63,8 @@ class EntityTable {
   static constexpr size_t kMaxCapacity = 1u << 20;
 
   // Configure phase: allocates capacity entities and the index.
-  EntityTable(size_t capacity, int64_t timeout_ns, const dynamics::NedOrigin& origin);
+  EntityTable(size_t capacity, int64_t timeout_ns, const dynamics::NedOrigin& origin,
+              int64_t resync_ns = 1'000'000'000, uint32_t resync_updates = 3);
 
   [[nodiscard]] Status update(const EntityState& es, int64_t t_ns) noexcept;
   void step(int64_t t_ns) noexcept;
@@ -74,6 +80,7 @@ class EntityTable {
   [[nodiscard]] uint64_t inserted() const noexcept { return inserted_; }
   [[nodiscard]] uint64_t timed_out() const noexcept { return timed_out_; }
   [[nodiscard]] uint64_t out_of_order() const noexcept { return out_of_order_; }
+  [[nodiscard]] uint64_t resynced() const noexcept { return resynced_; }
   void hash_state(kernel::StateHasher& h) const noexcept;
 
  private:
@@ -89,9 +96,11 @@ class EntityTable {
   size_t mask_ = 0;
   size_t count_ = 0;
   int64_t timeout_ns_;
+  int64_t resync_ns_;
+  uint32_t resync_updates_;
   dynamics::NedOrigin origin_;
   uint64_t digest_ = kernel::StateHasher::kOffset;
-  uint64_t inserted_ = 0, timed_out_ = 0, out_of_order_ = 0;
+  uint64_t inserted_ = 0, timed_out_ = 0, out_of_order_ = 0, resynced_ = 0;
 };
 
 }  // namespace keel::net::dis

@@ -445,11 +445,53 @@ Error decode_datum_pdu(std::span<const uint8_t> in, DatumPdu& p) noexcept {
   return r.ok() ? Error::kOk : Error::kTruncated;
 }
 
+namespace {
+double norm(const Vec3d& v) noexcept { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
+double norm(const Vec3f& v) noexcept {
+  const double x = static_cast<double>(v.x), y = static_cast<double>(v.y), z = static_cast<double>(v.z);
+  return std::sqrt(x * x + y * y + z * z);
+}
+bool rate_ok(const Vec3f& w) noexcept {
+  return std::fabs(static_cast<double>(w.x)) <= kMaxRateRps && std::fabs(static_cast<double>(w.y)) <= kMaxRateRps &&
+         std::fabs(static_cast<double>(w.z)) <= kMaxRateRps;
+}
+bool angle_ok(float a) noexcept { return std::fabs(static_cast<double>(a)) <= kMaxAngleRad; }
+}  // namespace
+
+// `!(x <= bound)` so that NaN (already refused by the decoder) is out of bounds here too.
+std::string_view out_of_bounds_field(const EntityState& p) noexcept {
+  if (!(norm(p.location_m) <= kMaxRadiusM)) return "ES location: beyond 1.1 Earth radii";
+  if (!(norm(p.velocity_mps) <= kMaxSpeedMps)) return "ES linear velocity: faster than 3 km/s";
+  if (!(norm(p.dr.accel_mps2) <= kMaxAccelMps2)) return "ES DR linear acceleration: over 1000 m/s2";
+  if (!rate_ok(p.dr.ang_vel_rps)) return "ES DR angular velocity: over 100 rad/s";
+  if (!angle_ok(p.orientation.psi) || !angle_ok(p.orientation.theta) || !angle_ok(p.orientation.phi)) {
+    return "ES orientation: an angle beyond 2 pi rad";
+  }
+  return "";
+}
+
+std::string_view out_of_bounds_field(const Fire& p) noexcept {
+  if (!(norm(p.location_m) <= kMaxRadiusM)) return "Fire location: beyond 1.1 Earth radii";
+  if (!(norm(p.velocity_mps) <= kMaxSpeedMps)) return "Fire velocity: faster than 3 km/s";
+  if (!(std::fabs(static_cast<double>(p.range_m)) <= kMaxRadiusM)) return "Fire range: beyond 1.1 Earth radii";
+  return "";
+}
+
+std::string_view out_of_bounds_field(const Detonation& p) noexcept {
+  if (!(norm(p.location_m) <= kMaxRadiusM)) return "Detonation location: beyond 1.1 Earth radii";
+  if (!(norm(p.velocity_mps) <= kMaxSpeedMps)) return "Detonation velocity: faster than 3 km/s";
+  if (!(norm(p.location_entity_m) <= kMaxRadiusM)) return "Detonation entity location: > 1.1 Earth radii";
+  return "";
+}
+
 Error check_framing(std::span<const uint8_t> d, Header& h) noexcept {
   size_t at = 0;
   do {
     const Error e = decode_header(d.subspan(at), h);
-    if (e != Error::kOk) return e == Error::kTruncated && at > 0 ? Error::kLengthMismatch : e;
+    // After the first PDU, bytes that do not start with a header of a known version are
+    // trailing bytes (the first PDU's header length is shorter than the datagram), not a
+    // second PDU of an unknown version.
+    if (e != Error::kOk) return at > 0 ? Error::kLengthMismatch : e;
     if (h.length < kHeaderSize) return Error::kLengthMismatch;
     if (h.length > d.size() - at) return Error::kTruncated;
     at += h.length;

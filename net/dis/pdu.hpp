@@ -265,6 +265,19 @@ static_assert(kEntityStateSize + 255 * kParamSize <= kMaxPduBytes);
 // Set Data, Data (with request id) and Comment (without).
 [[nodiscard]] Error decode_datum_pdu(std::span<const uint8_t> in, DatumPdu& out) noexcept;
 
+// Physical bounds on decoded values (docs/decisions/dis-002-wire-trust.md). Finite is not
+// enough: a location of 1e308 m overflows every conversion downstream. A PDU outside them is
+// refused (dis.out_of_bounds) with the field named.
+inline constexpr double kMaxRadiusM = 1.1 * 6378137.0;  // from the Earth's centre (ECEF)
+inline constexpr double kMaxSpeedMps = 3000.0;
+inline constexpr double kMaxAccelMps2 = 1000.0;         // about 100 g
+inline constexpr double kMaxRateRps = 100.0;            // angular velocity, per axis
+inline constexpr double kMaxAngleRad = 2.0 * 3.14159265358979323846 + 1e-3;  // Euler angles
+// "" when every value is within bounds, else a literal naming the PDU field (<= 47 chars).
+[[nodiscard]] std::string_view out_of_bounds_field(const EntityState& p) noexcept;
+[[nodiscard]] std::string_view out_of_bounds_field(const Fire& p) noexcept;
+[[nodiscard]] std::string_view out_of_bounds_field(const Detonation& p) noexcept;
+
 // One decoded PDU of any supported type.
 struct AnyPdu {
   Header header;

@@ -458,3 +458,46 @@ TEST(DisCodec, DatagramWithBadFramingIsRefusedWhole) {
   LONGS_EQUAL(1, calls);
   LONGS_EQUAL(static_cast<int>(Error::kLengthMismatch), static_cast<int>(got));
 }
+
+// Issue 15 item 16: a header length shorter than its datagram leaves a tail that is not a
+// PDU; it is dis.length_mismatch (README), not dis.unknown_version of a "second PDU".
+TEST(DisCodec, HeaderLengthShorterThanTheDatagramIsALengthMismatch) {
+  Bytes b = reference_bytes();
+  b[8] = 0;
+  b[9] = 120;  // header says 120 of the 144 bytes: a 24-byte tail with no valid header
+  b[120] = 0x31;  // the tail's "version" byte: not 5, 6 or 7
+  LONGS_EQUAL(static_cast<int>(Error::kLengthMismatch), static_cast<int>(decode_bytes(b)));
+  b = reference_bytes();
+  b.insert(b.end(), 40, 0);  // 40 zero bytes after a complete PDU ("version 0")
+  LONGS_EQUAL(static_cast<int>(Error::kLengthMismatch), static_cast<int>(decode_bytes(b)));
+}
+
+// Issue 15 item 21: the public decode() checks the header length against the bytes it was
+// given (decode_datagram's framing never lets such a PDU through, so only a direct call
+// reaches the check).
+TEST(DisCodec, PublicDecodeChecksTheHeaderLengthAgainstItsInput) {
+  const Bytes good = reference_bytes();
+  EntityState es;
+  LONGS_EQUAL(static_cast<int>(Error::kOk), static_cast<int>(decode(good, es)));
+  Bytes longer = good;
+  longer.resize(160, 0);  // 160 bytes given, header says 144
+  LONGS_EQUAL(static_cast<int>(Error::kLengthMismatch), static_cast<int>(decode(longer, es)));
+  Bytes claims_more = good;
+  claims_more[9] = 160;  // header says 160, 144 given
+  LONGS_EQUAL(static_cast<int>(Error::kTruncated), static_cast<int>(decode(claims_more, es)));
+  Bytes claims_less = good;
+  claims_less[9] = 140;  // header says 140 of the 144 given: the marking/capabilities tail
+  LONGS_EQUAL(static_cast<int>(Error::kLengthMismatch), static_cast<int>(decode(claims_less, es)));
+  // The same for the siman decoders, which have no variable part to catch it otherwise.
+  StopFreeze sf;
+  sf.header.version = 7;
+  std::array<uint8_t, kStopFreezeSize + 8> buf{};
+  const size_t n = encode(sf, buf);
+  UNSIGNED_LONGS_EQUAL(kStopFreezeSize, n);
+  StopFreeze back;
+  LONGS_EQUAL(static_cast<int>(Error::kOk),
+              static_cast<int>(decode(std::span<const uint8_t>(buf.data(), n), back)));
+  buf[9] = static_cast<uint8_t>(kStopFreezeSize - 4);
+  LONGS_EQUAL(static_cast<int>(Error::kLengthMismatch),
+              static_cast<int>(decode(std::span<const uint8_t>(buf.data(), n), back)));
+}

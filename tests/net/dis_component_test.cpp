@@ -77,6 +77,10 @@ DisConfig config(uint16_t entity) {
   c.exercise = 5;
   c.id = {7, 11, entity};
   c.marking = "SHIP" + std::to_string(entity);
+  // The simulation manager the siman tests send from (issue 15 item 10: opt-in).
+  c.siman_manager_set = true;
+  c.siman_site = 50;
+  c.siman_application = 60;
   return c;
 }
 
@@ -256,6 +260,7 @@ TEST(DisComponent, FrozenWithoutTransmitUpdatesSendsNothing) {
   Sim s(config(1), straight(0, 0));
   StopFreeze f;
   f.header.exercise = 5;
+  f.originating = {50, 60, 0};
   f.receiving = {kAllSites, kAllApplications, kAllEntities};
   f.frozen_behavior = 0;
   s.source.add(1, bytes_of(f));
@@ -368,4 +373,192 @@ TEST(DisComponent, TenThousandTicksWithTrafficAllocateNothing) {
   LONGS_EQUAL(200, s.k.rejections().count_of("dis.truncated"));
   UNSIGNED_LONGLONGS_EQUAL(0, s.k.allocs_after_freeze().allocs);
   UNSIGNED_LONGLONGS_EQUAL(0, s.k.allocs_after_freeze().frees);
+}
+
+// ---- issue 15 hardening -------------------------------------------------------------------
+
+namespace {
+Bytes stop_freeze_from(EntityId from, uint8_t behaviour, uint32_t request) {
+  StopFreeze f;
+  f.header.exercise = 5;
+  f.originating = from;
+  f.receiving = {kAllSites, kAllApplications, 0};
+  f.frozen_behavior = behaviour;
+  f.request_id = request;
+  return bytes_of(f);
+}
+Bytes start_resume_from(EntityId from, uint32_t request) {
+  StartResume r;
+  r.header.exercise = 5;
+  r.originating = from;
+  r.receiving = {kAllSites, kAllApplications, 0};
+  r.request_id = request;
+  return bytes_of(r);
+}
+// The last Entity State the sink saw at or after datagram index `from`; false if none.
+bool first_es_after(const RecordingSink& sink, size_t from, EntityState& out) {
+  for (size_t i = from; i < sink.count(); ++i) {
+    if (sink.get(i)[2] == 1) return decode(sink.get(i), out) == Error::kOk;
+  }
+  return false;
+}
+}  // namespace
+
+// Item 10: Stop/Freeze from anyone but the configured simulation manager is refused and
+// counted, without an Acknowledge; with no manager configured nobody can freeze Keel.
+TEST(DisComponent, SimulationManagementOnlyFromTheConfiguredManager) {
+  Sim s(config(1), straight(0, 0));
+  s.source.add(1, stop_freeze_from({51, 60, 0}, 0x06, 1));  // another site
+  s.source.add(2, stop_freeze_from({50, 61, 0}, 0x06, 2));  // another application
+  s.ticks(10);
+  CHECK(!s.k.frozen());
+  LONGS_EQUAL(2, s.k.rejections().count_of("dis.siman_refused"));
+  LONGS_EQUAL(2, s.dis->stats().siman_refused);
+  LONGS_EQUAL(0, s.sink.of_type(static_cast<uint8_t>(PduType::kAcknowledge)));
+  s.source.add(10, stop_freeze_from({50, 60, 0}, 0x06, 3));  // the manager
+  s.ticks(3);
+  CHECK(s.k.frozen());
+}
+
+TEST(DisComponent, SimulationManagementRefusedWithNoManagerConfigured) {
+  DisConfig unset = config(1);
+  unset.siman_manager_set = false;
+  Sim u(unset, straight(0, 0));
+  u.source.add(1, stop_freeze_from({50, 60, 0}, 0x06, 4));
+  u.ticks(5);
+  CHECK(!u.k.frozen());
+  LONGS_EQUAL(1, u.k.rejections().count_of("dis.siman_refused"));
+}
+
+TEST(DisComponent, SimulationManagerApplication65535MeansAnyApplication) {
+  DisConfig any_app = config(1);
+  any_app.siman_application = kAllApplications;  // any application of site 50
+  Sim a(any_app, straight(0, 0));
+  a.source.add(1, stop_freeze_from({50, 999, 0}, 0x06, 5));
+  a.ticks(4);
+  CHECK(a.k.frozen());
+}
+
+// Item 18: frozen with behaviour 0 (send nothing), then resumed: the first Entity State
+// after the resume carries no frozen bit (the resume tick itself is still frozen).
+TEST(DisComponent, FirstEntityStateAfterResumeIsNotMarkedFrozen) {
+  Sim s(config(1), straight(0, 0));
+  s.source.add(5, stop_freeze_from({50, 60, 0}, 0, 1));
+  s.source.add(200, start_resume_from({50, 60, 0}, 2));
+  s.ticks(199);
+  CHECK(s.k.frozen());
+  const size_t before = s.sink.count();
+  s.ticks(100);
+  CHECK(!s.k.frozen());
+  EntityState es;
+  CHECK(first_es_after(s.sink, before, es));
+  LONGS_EQUAL(0, es.appearance & kAppearanceFrozen);
+  // And no Entity State of the whole run carried the bit (behaviour 0 sends nothing frozen).
+  for (size_t i = 0; i < s.sink.count(); ++i) {
+    if (s.sink.get(i)[2] != 1) continue;
+    CHECK(decode(s.sink.get(i), es) == Error::kOk);
+    LONGS_EQUAL(0, es.appearance & kAppearanceFrozen);
+  }
+}
+
+// Item 8: finite but unphysical values are refused by field (dis.out_of_bounds); a
+// plausible PDU of the same entity is still taken.
+TEST(DisComponent, EntityStateOutsidePhysicalBoundsIsRefusedNamingTheField) {
+  Sim s(config(1), straight(0, 0));
+  auto es_with = [](auto mutate) {
+    EntityState p;
+    p.header.exercise = 5;
+    p.id = {9, 9, 100};
+    const dynamics::Vec3 e = kOrigin.ecef_from_ned({10, 10, 0});
+    p.location_m = {e.x(), e.y(), e.z()};
+    p.dr.algorithm = 4;
+    mutate(p);
+    return bytes_of(p);
+  };
+  s.source.add(1, es_with([](EntityState& p) { p.location_m = {1e308, 0, 0}; }));
+  s.source.add(1, es_with([](EntityState& p) { p.location_m.z = 7.1e6; }));  // ~1.4 R from centre
+  s.source.add(1, es_with([](EntityState& p) { p.velocity_mps = {3001.0f, 0, 0}; }));
+  s.source.add(1, es_with([](EntityState& p) { p.dr.accel_mps2 = {0, 0, 1e30f}; }));
+  s.source.add(1, es_with([](EntityState& p) { p.dr.ang_vel_rps = {0, 1e9f, 0}; }));
+  s.source.add(1, es_with([](EntityState& p) { p.orientation.psi = 1e20f; }));
+  Fire f;
+  f.header.exercise = 5;
+  f.location_m = {0, 0, 1e300};
+  s.source.add(1, bytes_of(f));
+  s.source.add(2, es_with([](EntityState& p) { p.velocity_mps = {2999.0f, 0, 0}; }));
+  s.ticks(4);
+  LONGS_EQUAL(7, s.k.rejections().count_of("dis.out_of_bounds"));
+  LONGS_EQUAL(1, s.dis->remote_entities().size());
+  LONGS_EQUAL(1, s.dis->remote_entities()[0].updates);
+  LONGS_EQUAL(0, s.dis->stats().fire_received);
+  // The events name the field.
+  std::vector<std::string> details;
+  kernel::Event ev;
+  while (s.k.rejections().next_event(ev)) details.emplace_back(ev.detail.data());
+  LONGS_EQUAL(7, details.size());
+  STRCMP_EQUAL("ES location: beyond 1.1 Earth radii", details[0].c_str());
+  STRCMP_EQUAL("ES location: beyond 1.1 Earth radii", details[1].c_str());
+  STRCMP_EQUAL("ES linear velocity: faster than 3 km/s", details[2].c_str());
+  STRCMP_EQUAL("ES DR linear acceleration: over 1000 m/s2", details[3].c_str());
+  STRCMP_EQUAL("ES DR angular velocity: over 100 rad/s", details[4].c_str());
+  STRCMP_EQUAL("ES orientation: an angle beyond 2 pi rad", details[5].c_str());
+  STRCMP_EQUAL("Fire location: beyond 1.1 Earth radii", details[6].c_str());
+}
+
+// Item 9: one Entity State with a timestamp far ahead must not lock the entity. The
+// genuine timeline (behind it) is taken back after resync_updates consistent PDUs, or after
+// resync_s without an accepted update; a peer that restarts (timestamps jump back) too.
+TEST(DisComponent, OnePduFarAheadDoesNotLockAnEntity) {
+  Sim s(config(1), straight(0, 0));
+  const EntityId id{9, 9, 100};
+  const int64_t kMin = 60'000'000'000;
+  s.source.add(1, es_from(5, id, {0, 0, 0}, 1'000'000'000));
+  s.source.add(2, es_from(5, id, {999, 999, 0}, 25 * kMin));  // forged: 25 minutes ahead
+  // Genuine updates every tick (20 ms) after it, at 1 s + 20 ms k.
+  for (int k = 1; k <= 5; ++k) {
+    s.source.add(static_cast<uint64_t>(2 + k), es_from(5, id, {double(k), 0, 0}, 1'000'000'000 + k * 20'000'000));
+  }
+  s.ticks(4);  // ticks 0..3: the forged PDU (tick 2) and one genuine (tick 3) refused
+  const RemoteEntity* e = s.dis->remote_entities().find(id);
+  CHECK(e != nullptr);
+  DOUBLES_EQUAL(999.0, e->pos_ned_m.x(), 1e-3);
+  s.ticks(2);  // ticks 4, 5: the 3rd consistent genuine PDU retakes the entity
+  e = s.dis->remote_entities().find(id);
+  DOUBLES_EQUAL(3.0, e->pos_ned_m.x(), 1e-3);
+  s.ticks(3);
+  e = s.dis->remote_entities().find(id);
+  DOUBLES_EQUAL(5.0, e->pos_ned_m.x(), 1e-3);
+  LONGS_EQUAL(2, s.dis->stats().out_of_order);
+  LONGS_EQUAL(1, s.dis->remote_entities().resynced());
+}
+
+// (Each Sim is large: one per test keeps the stack small.)
+TEST(DisComponent, RestartedPeerIsTakenBackAfterTheResyncWait) {
+  // A peer that sends every 2 s restarts (its clock starts again from 0): its first PDU
+  // after the restart arrives more than resync_s after the last accepted one: taken at once.
+  const EntityId id{9, 9, 100};
+  const int64_t kMin = 60'000'000'000;
+  Sim r(config(1), straight(0, 0));
+  r.source.add(1, es_from(5, id, {0, 0, 0}, 30 * kMin));
+  r.source.add(101, es_from(5, id, {50, 0, 0}, 1'000'000'000));  // 2 s later, clock restarted
+  r.ticks(103);
+  const RemoteEntity* e = r.dis->remote_entities().find(id);
+  CHECK(e != nullptr);
+  DOUBLES_EQUAL(50.0, e->pos_ned_m.x(), 1e-3);
+  LONGS_EQUAL(0, r.dis->stats().out_of_order);
+  LONGS_EQUAL(1, r.dis->remote_entities().resynced());
+}
+
+TEST(DisComponent, GenuineReorderingIsStillRefused) {
+  // A PDU 20 ms older arrives after its successor: refused as out of order.
+  const EntityId id{9, 9, 100};
+  Sim o(config(1), straight(0, 0));
+  o.source.add(1, es_from(5, id, {0, 0, 0}, 1'000'000'000));
+  o.source.add(2, es_from(5, id, {2, 0, 0}, 1'040'000'000));
+  o.source.add(3, es_from(5, id, {1, 0, 0}, 1'020'000'000));
+  o.ticks(5);
+  const RemoteEntity* e = o.dis->remote_entities().find(id);
+  CHECK(e != nullptr);
+  LONGS_EQUAL(1, o.dis->stats().out_of_order);
+  LONGS_EQUAL(2, e->updates);
 }

@@ -73,9 +73,11 @@ TEST(DisEntityTable, RefusesNewEntitiesWhenFullButRefreshesKnownOnes) {
 TEST(DisEntityTable, IgnoresOlderPdusOfAKnownEntity) {
   EntityTable t(100, 12 * kS, kOrigin);
   (void)t.update(es(1, 1, 1, 10 * kS), 0);
-  CHECK(t.update(es(1, 1, 1, 9 * kS), kS) == keel::Status::kInvalid);
+  // (Arriving within resync_ns, 1 s by default, of the last accepted update: past it the
+  // older timeline would be taken back, see DisComponent.RestartedPeer...)
+  CHECK(t.update(es(1, 1, 1, 9 * kS), kS / 2) == keel::Status::kInvalid);
   LONGS_EQUAL(1, t.out_of_order());
-  CHECK(t.update(es(1, 1, 1, 10 * kS), kS) == keel::Status::kOk);  // same time: accepted
+  CHECK(t.update(es(1, 1, 1, 10 * kS), kS / 2) == keel::Status::kOk);  // same time: accepted
   // Across the top of the hour the timestamp wraps: still newer.
   (void)t.update(es(1, 1, 2, 3599 * kS), 0);
   CHECK(t.update(es(1, 1, 2, 3601 * kS), kS) == keel::Status::kOk);

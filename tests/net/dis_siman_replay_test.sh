@@ -26,6 +26,7 @@ site = 3
 application = 4
 entity = 5
 heartbeat_s = 1.0
+simulation_manager = [60, 70]   # dis_peer.py's site and application
 address = "127.0.0.1:$p_peer"
 listen = "127.0.0.1:$p_keel"
 [scripted_ownship]
@@ -35,7 +36,8 @@ depth_m = 30
 duration_s = 100
 speed_mps = 4
 CONF
-$py "$here/dis_peer.py" --listen "$p_peer" --to "$p_keel" --out "$tmp/rx" --seconds 9 --entities 2 \
+# --duration 9 is simulated seconds: with 3 s frozen keel runs about 12 s; the peer outlasts it.
+$py "$here/dis_peer.py" --listen "$p_peer" --to "$p_keel" --out "$tmp/rx" --seconds 13 --entities 2 \
   --freeze-at 2.5 --resume-at 5.5 --flood 30 --flood-from 1 &
 peer=$!
 for _ in $(seq 50); do [[ -f $tmp/rx.ready ]] && break; sleep 0.1; done
@@ -62,6 +64,8 @@ ok(d['freezes'] == 1 and d['resumes'] == 1 and d['acks_sent'] == 2,
    'one freeze, one resume, two acknowledgements (%d, %d, %d)' % (d['freezes'], d['resumes'], d['acks_sent']))
 ok(run['sim_time_s'] < run['ticks'] / run['rate_hz'] - 2.5,
    'simulated time stood still while frozen (%.2f s simulated in %d ticks)' % (run['sim_time_s'], run['ticks']))
+ok(abs(run['sim_time_s'] - 9.0) < 1e-9,
+   '--duration 9 is 9 simulated seconds although 3 s were frozen (sim_time_s %.2f)' % run['sim_time_s'])
 pdus = [bytes.fromhex(l.split()[1]) for l in open(tmp + '/rx')]
 acks = [p for p in pdus if p[2] == 15]
 rows = o.text2pcap_tshark(acks, ['dis.pdu_type', 'dis.acknowledge_flag', 'dis.response_flag', 'dis.request_id',

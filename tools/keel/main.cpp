@@ -62,9 +62,10 @@ std::optional<std::string> effective_config(const CommonRun& o, keel::config::Di
   std::string base = keel::app::kEmbeddedConfig;
   std::string name = "embedded default (config/keel.toml)";
   if (!o.config_path.empty()) {
-    auto text = keel::config::read_file(o.config_path);
+    std::string why;
+    auto text = keel::config::read_file(o.config_path, why);
     if (!text) {
-      diag.error(o.config_path, 0, "", "cannot read file");
+      diag.error(o.config_path, 0, "", why);
       return std::nullopt;
     }
     base = *text;
@@ -118,7 +119,7 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
     }
     topo.run(g_stop);
   });
-  keel::app::StatusPrinter printer(topo.kernel(), o.quiet || progress);
+  keel::app::StatusPrinter printer(topo.kernel(), o.quiet || progress, &topo.io_alarms());
   bool warned = false;
   for (;;) {
     // Wake often enough to print once a second and to drain events promptly.
@@ -173,7 +174,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   if (!o.scenario_path.empty()) {
     auto stext = files.get(o.scenario_path);
     if (!stext) {
-      std::cerr << o.scenario_path << ": cannot read scenario\n";
+      std::cerr << o.scenario_path << ": cannot read scenario: " << files.last_error() << '\n';
       return code(ExitCode::kBadConfiguration);
     }
     scenario = keel::config::load_scenario(*stext, o.scenario_path, diag);
@@ -206,7 +207,14 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   opt.csv_path = o.csv_path;
   opt.csv_interval_s = scenario ? scenario->output_interval_s : 0.0;
   if (o.duration_s > 0) {
-    opt.max_ticks = static_cast<uint64_t>(std::llround(o.duration_s * cfg.kernel.rate_hz));
+    // Simulated seconds (README): a live run frozen by DIS Stop/Freeze runs on until its
+    // simulated time reaches the duration; batch has no freeze, its tick count is the same.
+    const uint64_t ticks = static_cast<uint64_t>(std::llround(o.duration_s * cfg.kernel.rate_hz));
+    if (mode == keel::app::Mode::kBatch) {
+      opt.max_ticks = ticks;
+    } else {
+      opt.max_sim_time_ns = static_cast<int64_t>(ticks) * static_cast<int64_t>(std::llround(1e9 / cfg.kernel.rate_hz));
+    }
   }
   auto topo = keel::app::Topology::build(cfg, opt, files, diag);
   if (!topo) {
@@ -240,8 +248,8 @@ int cmd_replay(const std::string& path, bool quiet) {
     return code(ExitCode::kBadConfiguration);
   }
   if (!log->complete) {
-    std::cerr << "keel replay: " << path << ": no end record (run was cut short); replaying "
-              << log->ticks << " ticks\n";
+    std::cerr << "keel replay: " << log->end_note << "; replaying the " << log->ticks
+              << " complete ticks (the summary says replay_partial)\n";
   }
   if (log->dropped_records > 0) {
     std::cerr << "keel replay: " << path << ": " << log->dropped_records
@@ -283,9 +291,10 @@ int cmd_check_config(const std::vector<std::string>& paths) {
   for (const auto& p : paths) {
     keel::config::Diagnostics diag;
     keel::config::FileBundle files;
-    auto text = keel::config::read_file(p);
+    std::string why;
+    auto text = keel::config::read_file(p, why);
     if (!text) {
-      std::cerr << p << ": cannot read file\n";
+      std::cerr << p << ": " << why << '\n';
       rc = code(ExitCode::kBadConfiguration);
       continue;
     }
@@ -303,9 +312,10 @@ int cmd_check_config(const std::vector<std::string>& paths) {
 // keel import-uuvmodel FILE.H: a legacy UUVmodel.H coefficient file -> Keel vehicle file.
 int cmd_import_uuvmodel(const std::string& path, const std::string& out_path, const std::string& name,
                         const std::string& label, const std::string& branch_name) {
-  auto text = keel::config::read_file(path);
+  std::string why;
+  auto text = keel::config::read_file(path, why);
   if (!text) {
-    std::cerr << path << ": cannot read file\n";
+    std::cerr << path << ": " << why << '\n';
     return code(ExitCode::kBadConfiguration);
   }
   const auto branch = branch_name == "si" ? keel::config::UuvBranch::kSi : keel::config::UuvBranch::kBritish;
@@ -379,7 +389,8 @@ int main(int argc, char** argv) {
     sub->add_option("--config", o.config_path, "Run configuration (TOML); default: embedded config/keel.toml")
         ->check(CLI::ExistingFile);
     sub->add_option("--rate", o.rate_hz, "Tick rate in Hz (10..1000)")->check(CLI::Range(10.0, 1000.0));
-    sub->add_option("--duration", o.duration_s, "Stop after this many simulated seconds")
+    sub->add_option("--duration", o.duration_s,
+                    "Stop after this many simulated seconds (time frozen by DIS Stop/Freeze does not count)")
         ->check(CLI::PositiveNumber);
     sub->add_flag("--quiet", o.quiet, "No status line on stderr");
     sub->add_option("--log", o.log_path, "Record every input and tick hash to this input log");

@@ -27,3 +27,5 @@ uint64 dds_ring_dropped
 uint64 dds_write_errors
 uint64 dds_control_received
 uint64 dds_control_dropped
+bool log_write_failed
+uint64 log_dropped_records
