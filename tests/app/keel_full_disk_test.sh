@@ -48,15 +48,18 @@ enabled = false
 health_hz = 5
 master_state_hz = 5
 CONF
-"$KEEL_BIN/keel-listen" --topic health --timeout 16 >"$T/health.jsonl" 2>/dev/null &
+"$KEEL_BIN/keel-listen" --topic health --timeout 18 >"$T/health.jsonl" 2>/dev/null &
 pids+=($!)
-"$KEEL_BIN/keel-listen" --topic master_state --timeout 16 >"$T/master.jsonl" 2>/dev/null &
+"$KEEL_BIN/keel-listen" --topic master_state --timeout 18 >"$T/master.jsonl" 2>/dev/null &
 pids+=($!)
-"$KEEL_BIN/keel" run --config "$T/keel.toml" --dds --duration 10 --log "$T/disk/run.log" \
+"$KEEL_BIN/keel" run --config "$T/keel.toml" --dds --duration 12 --log "$T/disk/run.log" \
   >"$T/run.json" 2>"$T/run.err" &
 kr=$!
 pids+=($kr)
 for _ in $(seq 100); do grep -q "dds on domain" "$T/run.err" 2>/dev/null && [[ -s $T/disk/run.log ]] && break; sleep 0.1; done
+# Both listeners have a sample from before the disk fills (DDS discovery can take seconds).
+for _ in $(seq 80); do [[ -s $T/health.jsonl && -s $T/master.jsonl ]] && break; sleep 0.1; done
+check "health and master state arrive before the disk fills" test -s "$T/health.jsonl" -a -s "$T/master.jsonl"
 # Fill the disk while keel runs.
 dd if=/dev/zero of="$T/disk/fill" bs=64k 2>/dev/null
 alarm_while_running=no
@@ -86,8 +89,8 @@ except Exception as e:  # noqa: BLE001
     print('# no summary: %r' % e)
 ok(s.get('log_write_failed') is True and s.get('log_dropped_records', 0) > 0,
    'summary: log_write_failed, log_dropped_records %s > 0' % s.get('log_dropped_records'))
-ok(s.get('ticks') == 500 and abs(s.get('sim_time_s', 0) - 10.0) < 1e-9,
-   'the run kept its deadline: all 500 ticks, 10 s simulated (%s, %s)' % (s.get('ticks'), s.get('sim_time_s')))
+ok(s.get("ticks") == 600 and abs(s.get("sim_time_s", 0) - 12.0) < 1e-9,
+   'the run kept its deadline: all 600 ticks, 12 s simulated (%s, %s)' % (s.get('ticks'), s.get('sim_time_s')))
 ok('log_write_failed' in s.get('crew', {}).get('alarms', []), 'summary crew alarms include log_write_failed')
 health = [json.loads(l) for l in open(T + '/health.jsonl') if l.strip()]
 bad = [h for h in health if h.get('log_write_failed')]

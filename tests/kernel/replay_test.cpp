@@ -169,7 +169,8 @@ TEST(InputLog, AChangedInputByteIsCaughtAtItsTick) {
 TEST(InputLog, MalformedLogsAreRefusedWithTheOffset) {
   (void)record(path, 20, 3);
   std::string err;
-  // Truncate mid-record.
+  // Truncated mid-record (the end record): not malformed but cut short (issue 15 item 4):
+  // every complete tick is kept, and the log says where and why it ends.
   {
     FILE* f = std::fopen(path.c_str(), "rb");
     std::vector<uint8_t> data(1 << 20);
@@ -177,6 +178,26 @@ TEST(InputLog, MalformedLogsAreRefusedWithTheOffset) {
     std::fclose(f);
     f = std::fopen(path.c_str(), "wb");
     std::fwrite(data.data(), 1, data.size() - 5, f);
+    std::fclose(f);
+  }
+  {
+    auto cut = read_input_log(path, err);
+    CHECK_TRUE(cut.has_value());
+    CHECK_FALSE(cut->complete);
+    UNSIGNED_LONGS_EQUAL(20, cut->ticks);
+    CHECK_TEXT(cut->end_note.find("offset") != std::string::npos, cut->end_note.c_str());
+    CHECK_TEXT(cut->end_note.find("ends inside a record") != std::string::npos, cut->end_note.c_str());
+  }
+  // A complete record header with an impossible size is damage, not a cut: refused.
+  {
+    FILE* f = std::fopen(path.c_str(), "rb");
+    std::vector<uint8_t> data(1 << 20);
+    data.resize(std::fread(data.data(), 1, data.size(), f));
+    std::fclose(f);
+    const uint32_t cfg = static_cast<uint32_t>(data[12] | data[13] << 8 | data[14] << 16 | data[15] << 24);
+    data[16 + cfg + 7] = 0x7f;  // first record's size: ~2 GiB
+    f = std::fopen(path.c_str(), "wb");
+    std::fwrite(data.data(), 1, data.size(), f);
     std::fclose(f);
   }
   CHECK_FALSE(read_input_log(path, err).has_value());
