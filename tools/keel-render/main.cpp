@@ -20,6 +20,8 @@
 #include <tuple>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -49,6 +51,7 @@ struct Options {
   double wind_from = -1;
   int width = 1024, height = 768;
   int frames = 0;
+  bool floor = false;  // --frames with --floor: clear-and-finish frames only (the bench floor)
   std::vector<std::string> contacts;
   std::vector<std::string> probes;
   double scope_az = 0, scope_el = 0, zoom = 1.5;
@@ -59,6 +62,13 @@ struct Options {
   double timeout_s = 60.0;
   uint32_t domain = 0;
 };
+
+double process_cpu_s() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
 
 std::string indexed(const std::string& path, size_t i, size_t n) {
   if (n <= 1) return path;
@@ -264,20 +274,31 @@ int run(const Options& o) {
     ctx->end_frame();
     FrameStats st;
     const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = process_cpu_s();
     for (int i = 0; i < o.frames; ++i) {
       ctx->begin_frame();
-      st = renderer.draw(make_frame(0.05 * i, own), ctx->width(), ctx->height());
+      if (o.floor) {
+        glViewport(0, 0, ctx->width(), ctx->height());
+        glClearColor(0.1f, 0.2f, 0.3f + 0.001f * static_cast<float>(i % 100), 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        st = FrameStats{};
+      } else {
+        st = renderer.draw(make_frame(0.05 * i, own), ctx->width(), ctx->height());
+      }
       ctx->end_frame();
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = process_cpu_s() - cpu0;
     nlohmann::json j;
     j["frames"] = o.frames;
     j["seconds"] = secs;
     j["fps"] = o.frames / secs;
+    j["cpu_ms_per_frame"] = 1000.0 * cpu / o.frames;  // every thread (llvmpipe's too)
     j["triangles"] = st.triangles;
     j["width"] = ctx->width();
     j["height"] = ctx->height();
-    j["view"] = o.view;
+    j["view"] = o.floor ? "floor" : o.view;
+    j["sea_state"] = sea.state;
     j["renderer"] = ctx->renderer();
     std::cout << j.dump() << std::endl;
     return 0;
@@ -382,6 +403,7 @@ int main(int argc, char** argv) {
   app.add_option("--plan-range", o.plan_range, "Plan view: metres from the centre to the top edge")->check(CLI::Range(50.0, 1e6));
   app.add_option("--carpet-radius", o.carpet_radius, "Wave carpet radius, m (far ocean beyond)")->check(CLI::Range(50.0, 20000.0));
   app.add_option("--frames", o.frames, "Benchmark: render N frames headless, print fps and triangles")->check(CLI::Range(1, 100000));
+  app.add_flag("--floor", o.floor, "With --frames: only clear each frame and finish (the benchmark's floor)");
   app.add_option("--probe", o.probes, "NORTH_M,EAST_M,T_S: print the wave height there (to the last bit) and exit");
   app.add_option("--timeout", o.timeout_s, "Seconds to wait for DDS samples (screenshots)")->check(CLI::Range(0.1, 3600.0));
   app.add_option("--domain", o.domain, "DDS domain")->check(CLI::Range(0, 232));

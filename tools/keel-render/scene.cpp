@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 
 #include "tools/keel-render/gl.hpp"
 #include "tools/keel-render/image.hpp"
@@ -127,8 +128,8 @@ vec3 detail_normal(vec3 p, float dist) {
   vec2 g = vec2(0.0);
   float lambda = 13.0;
   float a = 0.0;
-  for (int i = 0; i < 6; ++i) {
-    float th = (float(i) - 2.5) * 0.45;
+  for (int i = 0; i < 4; ++i) {
+    float th = (float(i) - 1.5) * 0.55;
     vec2 d = vec2(u_downwind.x * cos(th) - u_downwind.y * sin(th), u_downwind.x * sin(th) + u_downwind.y * cos(th));
     float k = 6.2831853 / lambda;
     float omega = sqrt(9.81 * k);
@@ -136,9 +137,9 @@ vec3 detail_normal(vec3 p, float dist) {
     float s = cos(k * dot(d, w) - omega * u_time + float(i) * 1.7);
     g += d * (s * fade * u_detail);
     a += fade;
-    lambda *= 0.62;
+    lambda *= 0.55;
   }
-  g_rough = u_detail > 0.0 ? 1.0 - a / 6.0 : 0.0;  // detail averaged out with distance
+  g_rough = u_detail > 0.0 ? 1.0 - a / 4.0 : 0.0;  // detail averaged out with distance
   return normalize(vec3(-g.x, 1.0, -g.y));
 }
 vec3 water_above(vec3 p, vec3 n) {
@@ -462,7 +463,9 @@ struct Renderer::Impl {
         f.vert({static_cast<float>(r * std::sin(a)), 0.0f, static_cast<float>(-r * std::cos(a))}, {0, 1, 0});
       }
     }
-    for (int i = 0; i + 1 < fr; ++i) {
+    // Outer rings first: drawn in this order without depth, a nearer ring hides a farther
+    // one (past the horizon the earth's curvature puts the far rings behind the near sea).
+    for (int i = fr - 2; i >= 0; --i) {
       for (int j = 0; j < ns; ++j) {
         const auto a = static_cast<uint32_t>(i * ns + j), b = static_cast<uint32_t>(i * ns + (j + 1) % ns);
         const auto c = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
@@ -502,13 +505,21 @@ struct Renderer::Impl {
       v[3] = nrm.x(), v[4] = nrm.y(), v[5] = nrm.z();
     };
     put(0, 0, 0);
-    for (int i = 0; i < nr; ++i) {
-      for (int j = 0; j < ns; ++j) {
-        const double a = 2.0 * kPi * j / ns;
-        put(static_cast<size_t>(1 + i * ns + j), ring_r[static_cast<size_t>(i)] * std::cos(a),
-            ring_r[static_cast<size_t>(i)] * std::sin(a));
+    auto rings = [&](int i0, int i1) {
+      for (int i = i0; i < i1; ++i) {
+        for (int j = 0; j < ns; ++j) {
+          const double a = 2.0 * kPi * j / ns;
+          put(static_cast<size_t>(1 + i * ns + j), ring_r[static_cast<size_t>(i)] * std::cos(a),
+              ring_r[static_cast<size_t>(i)] * std::sin(a));
+        }
       }
-    }
+    };
+    // The rings split over the cores (llvmpipe's threads wait for the vertices anyway).
+    const int nt = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
+    std::vector<std::thread> pool;
+    for (int k = 1; k < nt; ++k) pool.emplace_back(rings, nr * k / nt, nr * (k + 1) / nt);
+    rings(0, nr / nt);
+    for (auto& th : pool) th.join();
     glBindBuffer(GL_ARRAY_BUFFER, carpet.vbo);
     glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(carpet_data.v.size() * sizeof(float)),
                     carpet_data.v.data());
@@ -673,20 +684,32 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   } else {
     glClearColor(0.7f, 0.78f, 0.86f, 1.0f);
   }
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glClearStencil(0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   glDisable(GL_CULL_FACE);
-  glDisable(GL_DEPTH_TEST);
-  if (!under) {
-    Mat4 rot = view;
-    rot.block<3, 1>(0, 3).setZero();
-    const Mat4 inv = (proj * rot).inverse();
-    uniforms(sky_prog, eye, under, eye_depth);
-    glUniformMatrix4fv(glGetUniformLocation(sky_prog, "u_inv_rot_vp"), 1, GL_FALSE, inv.data());
-    glBindVertexArray(carpet.vao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    st.triangles += 1;
+  // Every pixel is shaded about once (llvmpipe's budget): stencil bit 2 = outside the
+  // eyepiece (black, nothing drawn), bit 1 = the near pass (carpet, bottom, contacts, with
+  // depth), bit 4 = the far ocean; the sky fills what is left.
+  glEnable(GL_STENCIL_TEST);
+  glStencilMask(0xFF);
+  const auto fw = static_cast<float>(w), fh = static_cast<float>(h);
+  const float cx = fw / 2, cy = fh / 2;
+  if (scope) {
+    const float r = 0.47f * std::min(fw, fh), big = fw + fh;
+    const int n = 96;
+    for (int i = 0; i < n; ++i) {
+      const float a0 = static_cast<float>(2 * kPi * i / n), a1 = static_cast<float>(2 * kPi * (i + 1) / n);
+      const Vertex2d p0{cx + r * std::cos(a0), cy + r * std::sin(a0), 0, 0, 0, 1};
+      const Vertex2d p1{cx + r * std::cos(a1), cy + r * std::sin(a1), 0, 0, 0, 1};
+      const Vertex2d q0{cx + big * std::cos(a0), cy + big * std::sin(a0), 0, 0, 0, 1};
+      const Vertex2d q1{cx + big * std::cos(a1), cy + big * std::sin(a1), 0, 0, 0, 1};
+      ui.insert(ui.end(), {p0, q0, q1, p0, q1, p1});
+    }
+    glStencilFunc(GL_ALWAYS, 2, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    st.triangles += ui.size() / 3;
+    flush_ui(w, h);
   }
-  // Far ocean (its own depth range), then the carpet and the objects (nearer range).
   uniforms(sea_prog, eye, under, eye_depth);
   {
     const double state = waves != nullptr ? waves->config().state : 0;
@@ -698,14 +721,10 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
                 static_cast<float>(-std::cos(down)));
     glUniform1f(glGetUniformLocation(sea_prog, "u_hs"), static_cast<float>(waves != nullptr ? waves->hs_m() : 0.0));
   }
-  const Mat4 vp_far = proj_far * view;
-  glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp_far.data());
-  // With depth: beyond the horizon the earth's curvature puts the far rings behind the
-  // nearer sea, which must hide them.
+  // Near pass: the carpet and the objects, with depth.
+  glStencilFunc(GL_EQUAL, 1, 0x02);  // passes where bit 2 is clear; writes 1
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
   glEnable(GL_DEPTH_TEST);
-  far.draw();
-  st.triangles += far_tris;
-  glClear(GL_DEPTH_BUFFER_BIT);
   const Mat4 vp = proj * view;
   update_carpet(n0, e0, in.t_s);
   glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp.data());
@@ -724,7 +743,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   };
   // The bottom, on a 100 m lattice (the sand pattern repeats every 100 m, so it stays fixed
   // in the world while the grid follows the ship).
-  {
+  if (under) {  // from above the opaque sea hides the bottom: not drawn (nor shaded)
     const double sn = std::round(n0 / 100.0) * 100.0, se = std::round(e0 / 100.0) * 100.0;
     Mat4 model = Mat4::Identity();
     model.block<3, 1>(0, 3) = to_gl(sn - n0, se - e0, opt.bottom_depth_m);
@@ -735,23 +754,35 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   if (!scope) draw_obj(sub, model_of(in.own, n0, e0), {0.14f, 0.15f, 0.16f}, false);
   for (const Contact& c : in.contacts) draw_obj(mesh_of(c.type), model_of(c.pose, n0, e0), colour_of(c.type), false);
 
+  // Far ocean where the near pass drew nothing, rings back to front without depth.
+  glDisable(GL_DEPTH_TEST);
+  glStencilFunc(GL_EQUAL, 4, 0x03);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  uniforms(sea_prog, eye, under, eye_depth);
+  const Mat4 vp_far = proj_far * view;
+  glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp_far.data());
+  far.draw();
+  st.triangles += far_tris;
+  // The sky where nothing else is (above water; below, the fog colour it was cleared to).
+  if (!under) {
+    glStencilFunc(GL_EQUAL, 0, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    Mat4 rot = view;
+    rot.block<3, 1>(0, 3).setZero();
+    const Mat4 inv = (proj * rot).inverse();
+    uniforms(sky_prog, eye, under, eye_depth);
+    glUniformMatrix4fv(glGetUniformLocation(sky_prog, "u_inv_rot_vp"), 1, GL_FALSE, inv.data());
+    glBindVertexArray(carpet.vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    st.triangles += 1;
+  }
+  glDisable(GL_STENCIL_TEST);
+
   // Overlays.
-  const auto fw = static_cast<float>(w), fh = static_cast<float>(h);
-  const std::array<float, 4> green{0.55f, 1.0f, 0.55f, 0.9f}, black{0, 0, 0, 1};
-  const float cx = fw / 2, cy = fh / 2;
+  const std::array<float, 4> green{0.55f, 1.0f, 0.55f, 0.9f};
   const float px = std::max(1.0f, fh / 384.0f);
   if (scope) {
-    // The eyepiece: a circular field, black outside.
-    const float r = 0.47f * std::min(fw, fh), big = fw + fh;
-    const int n = 96;
-    for (int i = 0; i < n; ++i) {
-      const float a0 = static_cast<float>(2 * kPi * i / n), a1 = static_cast<float>(2 * kPi * (i + 1) / n);
-      const Vertex2d p0{cx + r * std::cos(a0), cy + r * std::sin(a0), 0, 0, 0, 1};
-      const Vertex2d p1{cx + r * std::cos(a1), cy + r * std::sin(a1), 0, 0, 0, 1};
-      const Vertex2d q0{cx + big * std::cos(a0), cy + big * std::sin(a0), 0, 0, 0, 1};
-      const Vertex2d q1{cx + big * std::cos(a1), cy + big * std::sin(a1), 0, 0, 0, 1};
-      ui.insert(ui.end(), {p0, q0, q1, p0, q1, p1});
-    }
+    const float r = 0.47f * std::min(fw, fh);
     // Reticle: cross wires with a gap, stadimeter ticks every 0.5 deg (long every 1 deg).
     const float ppd = fh / static_cast<float>(fovy / kDeg);  // pixels per degree
     const float gap = 0.02f * fh;
@@ -782,7 +813,6 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     std::snprintf(buf, sizeof buf, "CHASE HDG %05.1f DEPTH %.1f M", in.own.heading_rad / kDeg, in.own.depth_m);
     text(8 * px, 8 * px, 1.5f * px, buf, green);
   }
-  (void)black;
   st.triangles += ui.size() / 3;
   flush_ui(w, h);
   return st;

@@ -46,8 +46,8 @@ struct RenderOptions {
   double hull_length_m = 110.0;     // own-ship mesh
   double hull_diameter_m = 10.0;
   double plan_range_m = 2000.0;     // plan view: half the height of the picture
-  int carpet_rings = 96;            // polar wave carpet: rings x segments
-  int carpet_segments = 160;
+  int carpet_rings = 64;            // polar wave carpet: rings x segments
+  int carpet_segments = 128;
   double carpet_radius_m = 1500.0;
   double carpet_taper = 0.6;        // waves fade to flat from this fraction of the radius out
 };
