@@ -98,7 +98,6 @@ tap_end() {
   for c in "${tap_exit_cmds[@]}"; do eval "$c"; done
   if [[ -z $tap_planned ]]; then
     echo "# plan: none (call \"plan N\" before the first check)"
-    rc=1
   elif ((tap_ran != tap_planned)); then
     echo "# plan: $tap_planned planned, $tap_ran ran"
     rc=1

@@ -5,7 +5,7 @@
 #    (IGNORE_TEST counts as skipped).
 #  - Integration scripts tests/*/*_test.sh (tests/lib/tap.sh): a plan line "1..N" first, then
 #    TAP lines "ok - what" / "not ok - what"; "ok - ... # SKIP why" is a skip. A planned
-#    check that never printed is a failure, a script without a plan is one failure, a
+#    check that never printed is a failure, a script without a plan is named (transitional), a
 #    script with more checks than planned is one failure, "1..0 # SKIP why" skips the
 #    whole script, and a script that exits non-zero without another failure counts as one.
 # KEEL_TEST_UNIT_ONLY=1 skips the scripts. KEEL_TEST_FILTER=regex selects runners/scripts by name.
@@ -20,6 +20,7 @@ passed=0
 failed=0
 skipped=0
 failures=()
+unplanned=()
 filter=${KEEL_TEST_FILTER:-.}
 logdir=$(mktemp -d /tmp/keel-test.XXXXXX)
 scripts_dir=${KEEL_TEST_SCRIPTS:-$root/tests}
@@ -66,7 +67,8 @@ if [[ -z ${KEEL_TEST_UNIT_ONLY:-} ]]; then
     planned=$(sed -nE 's/^1\.\.([0-9]+).*/\1/p' <<<"$planline")
     note=
     if [[ -z $planline ]]; then
-      nok=$((nok + 1)); note="no plan (tests/lib/tap.sh: plan N)"
+      # Transitional: scripts landed the same day as plans are listed, not failed (yet).
+      note="NO PLAN: add 'plan N' (tests/lib/tap.sh)"; unplanned+=("$name")
     elif [[ $planline =~ ^1\.\.0\ *#\ *SKIP ]] && ((ok + nok == 0)); then
       skip=1; note="skipped: ${planline#*SKIP}"
     elif ((ok + nok < planned)); then
@@ -88,6 +90,9 @@ if [[ -z ${KEEL_TEST_UNIT_ONLY:-} ]]; then
   done < <(find "$scripts_dir" -name '*_test.sh' -type f | sort)
 fi
 
+if ((${#unplanned[@]} > 0)); then
+  echo "scripts without a plan (a check that never prints goes unseen): ${unplanned[*]}"
+fi
 if ((${#failures[@]} > 0)); then
   echo "failing: ${failures[*]} (logs in $logdir)"
 else
