@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli.hpp"
 #include "net/dis/fuzz.hpp"
 
 namespace {
@@ -31,6 +32,15 @@ bool run(const Bytes& b, keel::net::dis::FuzzCounts& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int rc = keel::app::simple_help_version(
+          argc, argv, "dis-fuzz",
+          "dis-fuzz FILE...                  run each file as one DIS datagram (AFL: dis-fuzz @@)\n"
+          "dis-fuzz                          one datagram from stdin\n"
+          "dis-fuzz --mutate N SEED FILE...  N seeded random mutations of the files\n"
+          "  Exit 0 when every decoder invariant held; 1 (and the failing input as hex) otherwise.");
+      rc >= 0) {
+    return rc;
+  }
   keel::net::dis::FuzzCounts c;
   std::vector<Bytes> inputs;
   long mutations = 0;

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "app/cli.hpp"
+
 namespace {
 
 // Baseline: a trivial, fixed amount of floating-point work (one fused multiply-add chain
@@ -20,4 +22,18 @@ BENCHMARK(BM_Baseline);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (const int rc = keel::app::simple_help_version(
+          argc, argv, "keel-bench",
+          "keel-bench [--benchmark_filter=REGEX] [--benchmark_format=json] ... (Google Benchmark options: "
+          "--benchmark_list_tests, --benchmark_repetitions=N)\n  Keel's benchmarks, each reported with the "
+          "baseline BM_Baseline of the same run (make bench turns them into ratios).");
+      rc >= 0) {
+    return rc;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -35,6 +35,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli.hpp"
+
 #include "hal/can/can_port.hpp"
 #include "hal/can/candump.hpp"
 #include "kernel/crew/auth.hpp"
@@ -446,11 +448,8 @@ int main(int argc, char** argv) {
   dump->add_option("--can", dspec, "socketcan:IFACE | cannelloni:HOST:PORT[:LOCALPORT] | inproc")->required();
   dump->add_option("--seconds", seconds, "Stop after this long (default: until interrupted)");
   dump->add_flag("--decode", decode, "Append the decoded signals");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  keel::app::cli_conventions(app, "keel-cantool");
+  if (const int rc = keel::app::parse_cli(app, argc, argv, "keel-cantool"); rc >= 0) return rc;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (*list) return cmd_list();

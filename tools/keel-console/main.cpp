@@ -44,6 +44,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli.hpp"
+
 #include "hal/can/can_port.hpp"
 #include "hal/can/candump.hpp"
 #include "kernel/crew/auth.hpp"
@@ -561,11 +563,8 @@ int main(int argc, char** argv) {
   cli.add_option("--joystick", joystick_path, "Linux joystick (evdev /dev/input/eventN): helm via JoystickAxes");
   cli.add_option("--can-log", log_path, "Write every frame in and out to this candump log");
   cli.add_flag("--headless", headless, "No screen: read commands from stdin (see the source header)");
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? 0 : 2;
-  }
+  keel::app::cli_conventions(cli, "keel-console");
+  if (const int rc = keel::app::parse_cli(cli, argc, argv, "keel-console"); rc >= 0) return rc;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 

@@ -13,6 +13,8 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+
+#include "app/cli.hpp"
 #include <nlohmann/json.hpp>
 
 #include "kernel/clock.hpp"
@@ -59,7 +61,8 @@ int main(int argc, char** argv) {
   sub->add_option("--count", count, "Samples");
   sub->add_option("--timeout", timeout, "Seconds");
   sub->add_option("--domain", domain, "DDS domain id");
-  CLI11_PARSE(app, argc, argv);
+  keel::app::cli_conventions(app, "keel-dds-latency");
+  if (const int rc = keel::app::parse_cli(app, argc, argv, "keel-dds-latency"); rc >= 0) return rc;
 
   if (*sub) {
     auto r = keel::net::dds::receive_vehicle_state_latency(domain, count, timeout);

@@ -11,6 +11,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli.hpp"
+
 #include "net/dds/listen.hpp"
 
 namespace {
@@ -28,14 +30,8 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", opt.timeout_s, "Give up after S seconds (0: never; default 10)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--domain", opt.domain_id, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "keel-listen: " << e.what() << " (try --help)\n";
-    return 2;
-  }
+  keel::app::cli_conventions(app, "keel-listen");
+  if (const int rc = keel::app::parse_cli(app, argc, argv, "keel-listen"); rc >= 0) return rc;
   opt.topic = *keel::net::dds::topic_by_name(topic);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

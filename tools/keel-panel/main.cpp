@@ -17,6 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli.hpp"
+
 #include "kernel/control_fields.hpp"
 #include "kernel/crew/auth.hpp"
 #include "kernel/crew/roles.hpp"
@@ -78,14 +80,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait", wait_s, "Wait this long for a Keel to match (default 10 s)");
   app.add_flag("--tamper", tamper, "Flip a bit of every MAC (the input must be refused)");
   app.add_option("--domain", domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "keel-panel: " << e.what() << " (try --help)\n";
-    return 2;
-  }
+  keel::app::cli_conventions(app, "keel-panel");
+  if (const int rc = keel::app::parse_cli(app, argc, argv, "keel-panel"); rc >= 0) return rc;
   const auto sid = static_cast<crew::StationId>(station);
 
   crew::Key key{};

@@ -21,6 +21,8 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "app/cli.hpp"
 #include <nlohmann/json.hpp>
 
 #include "app/run_config.hpp"
@@ -385,13 +387,7 @@ int main(int argc, char** argv) {
   app.add_option("--probe", o.probes, "NORTH_M,EAST_M,T_S: print the wave height there (to the last bit) and exit");
   app.add_option("--timeout", o.timeout_s, "Seconds to wait for DDS samples (screenshots)")->check(CLI::Range(0.1, 3600.0));
   app.add_option("--domain", o.domain, "DDS domain")->check(CLI::Range(0, 232));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "keel-render: " << e.what() << " (try --help)\n";
-    return 2;
-  }
+  keel::app::cli_conventions(app, "keel-render");
+  if (const int rc = keel::app::parse_cli(app, argc, argv, "keel-render"); rc >= 0) return rc;
   return run(o);
 }

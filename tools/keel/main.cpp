@@ -17,6 +17,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "app/cli.hpp"
 #include "app/run_config.hpp"
 #include "app/scenario_check.hpp"
 #include "app/summary.hpp"
@@ -643,7 +644,6 @@ int cmd_keygen(const std::string& path, const std::vector<std::string>& stations
 int main(int argc, char** argv) {
   CLI::App app{"Keel: a deterministic real-time submarine simulation kernel"};
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 ok, 2 usage, 3 bad configuration, 4 runtime fault, 5 a --check failed.");
 
   CommonRun run_opts;
   auto add_common = [](CLI::App* sub, CommonRun& o) {
@@ -656,7 +656,7 @@ int main(int argc, char** argv) {
     sub->add_option("--log", o.log_path, "Record every input and tick hash to this input log");
     sub->add_flag("--crew-bench-mode", o.crew_bench_mode,
                   "Crew inputs are NOT authenticated (bench wiring only; shown in the master state)");
-    sub->add_option("--crew-keys", o.crew_keys, "Crew key file (overrides crew.toml's keys)");
+    sub->add_option("--crew-keys,--key-file", o.crew_keys, "Crew key file (overrides crew.toml's keys)");
     sub->add_option("--sea-state", o.sea_state, "WMO sea state 0..9 (overrides [sea] state)")->check(CLI::Range(0, 9));
     sub->add_option("--sea-seed", o.sea_seed, "Wave realisation seed (overrides [sea] seed)")->check(CLI::NonNegativeNumber);
     sub->add_option("--wind-from", o.wind_from_deg, "Wind and waves from, degrees true (overrides [sea] wind_from_deg)")
@@ -740,16 +740,8 @@ int main(int argc, char** argv) {
   keygen->add_option("--station", keygen_stations, "Station as ID or ID:NAME (repeat)")->required();
   keygen->add_flag("--force", keygen_force, "Replace an existing file");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "keel: " << e.what() << " (try --help)\n";
-    return code(ExitCode::kUsage);
-  }
+  keel::app::cli_conventions(app, "keel");
+  if (const int rc = keel::app::parse_cli(app, argc, argv, "keel"); rc >= 0) return rc;
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
