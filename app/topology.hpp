@@ -44,6 +44,7 @@ enum class Mode { kLive, kBatch, kReplay };
 struct RunOptions {
   Mode mode = Mode::kLive;
   uint64_t max_ticks = 0;        // 0: until stopped (live) or until the inputs end
+  int64_t max_sim_time_ns = 0;   // 0: no limit; live --duration (simulated time: frozen ticks do not count)
   std::string log_path;          // record an input log here ("" = none)
   const kernel::InputLog* replay = nullptr;  // kReplay: the log to re-run
   const config::Scenario* scenario = nullptr;  // kBatch, kLive: timed inputs from a scenario file
@@ -62,6 +63,8 @@ class Topology {
   kernel::Kernel& kernel() noexcept { return *kernel_; }
   kernel::Clock& clock() noexcept { return *clock_; }
   kernel::InputLogWriter* log() noexcept { return log_.get(); }
+  // I/O alarms (input log write failure): shown, never hashed.
+  const kernel::IoAlarms& io_alarms() const noexcept { return io_alarms_; }
   kernel::ReplayVerifier* verifier() noexcept { return verifier_.get(); }
   // DIS (nullptr when [dis] enabled = false); its transport exists in live runs only.
   net::dis::DisComponent* dis() noexcept { return dis_; }
@@ -90,6 +93,8 @@ class Topology {
   DemoCrewSource* demo_source() noexcept { return demo_source_.get(); }
   // What the real-time set-up got (live runs), for the summary.
   std::optional<hal::RealtimeResult> realtime;
+  // From main() to the kernel thread entering its loop (CLOCK_MONOTONIC), for the summary.
+  double startup_ms = 0;
 
   // Calls every component's freeze(): the end of the configure phase.
   void freeze();
@@ -102,6 +107,8 @@ class Topology {
 
  private:
   Topology() = default;
+  // Declared first, destroyed last: the log writer, DDS bridge and crew hold pointers to it.
+  kernel::IoAlarms io_alarms_;
   RunConfig cfg_;
   RunOptions opt_;
   std::unique_ptr<kernel::Clock> clock_;

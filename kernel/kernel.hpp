@@ -42,6 +42,8 @@ struct KernelConfig {
   uint32_t max_catchup_ticks = 3;
   uint64_t max_ticks = 0;              // 0: until stopped
   bool stop_when_sources_exhausted = false;  // batch and replay: end with the scenario/log
+  int64_t max_sim_time_ns = 0;         // 0: no limit; else stop once simulated time reaches it
+                                       // (frozen ticks do not advance it: --duration)
 };
 
 // Empty when valid; otherwise what is wrong.
@@ -82,8 +84,8 @@ class Kernel final : public KernelControl {
   void freeze();
 
   // Run phase: runs ticks on the calling thread (it becomes the kernel thread) until
-  // `stop` is set, max_ticks is reached, a component requests a stop, or (batch/replay)
-  // every source is exhausted.
+  // `stop` is set, max_ticks or max_sim_time_ns is reached, a component requests a stop,
+  // or (batch/replay) every source is exhausted.
   void run(const std::atomic<bool>& stop) noexcept;
   // Runs exactly one tick now, with no deadline handling (unit tests of components).
   // Its allocations count in allocs_after_freeze() like run()'s.
@@ -99,6 +101,9 @@ class Kernel final : public KernelControl {
   [[nodiscard]] double rate_hz() const noexcept { return cfg_.rate_hz; }
   [[nodiscard]] int64_t dt_ns() const noexcept { return dt_ns_; }
   [[nodiscard]] alloc::Counts allocs_after_freeze() const noexcept { return allocs_after_freeze_; }
+  // The kernel thread's CPU time over run() (two reads of the thread CPU clock per run):
+  // ticks, sleeps and wake-ups included.
+  [[nodiscard]] int64_t run_cpu_ns() const noexcept { return run_cpu_ns_; }
   [[nodiscard]] const Mailbox<StatusSnapshot>& status() const noexcept { return status_; }
   // True once run() has returned (set by the kernel thread; read by any thread).
   [[nodiscard]] bool stopped() const noexcept { return stopped_.load(std::memory_order_acquire); }
@@ -127,6 +132,7 @@ class Kernel final : public KernelControl {
   bool stop_requested_ = false;
   uint64_t tick_ = 0;
   int64_t sim_time_ns_ = 0;
+  int64_t run_cpu_ns_ = 0;
   uint64_t inputs_ = 0;
   uint64_t state_hash_ = StateHasher::kOffset;
   alloc::Counts allocs_after_freeze_{};

@@ -13,6 +13,7 @@
 #include "kernel/spsc_ring.hpp"
 #include "net/dds/participant.hpp"
 #include "net/dds/samples.hpp"
+#include "kernel/thread_name.hpp"
 
 namespace keel::net::dds {
 namespace {
@@ -152,7 +153,7 @@ struct Bridge::Impl {
         k.application = static_cast<uint16_t>((it->first >> 16) & 0xffffU);
         k.entity = static_cast<uint16_t>(it->first & 0xffffU);
         const dds_entity_t w = writers[idx(Topic::kRemoteEntities)];
-        if (dds_writedispose(w, &k) != DDS_RETCODE_OK) write_errors.fetch_add(1, std::memory_order_relaxed);
+        if (dds_dispose(w, &k) != DDS_RETCODE_OK) write_errors.fetch_add(1, std::memory_order_relaxed);
         (void)dds_unregister_instance(w, &k);
         remote_disposed.fetch_add(1, std::memory_order_relaxed);
         it = remote_seen.erase(it);
@@ -240,8 +241,14 @@ std::unique_ptr<Bridge> Bridge::create(const DdsConfig& cfg, const Feeds& feeds,
 void Bridge::freeze() {
   if (impl_->started) return;
   impl_->started = true;
-  impl_->pub_thread = std::thread([this] { impl_->pub_loop(); });
-  impl_->sub_thread = std::thread([this] { impl_->sub_loop(); });
+  impl_->pub_thread = std::thread([this] {
+    kernel::name_this_thread("keel-dds-pub");
+    impl_->pub_loop();
+  });
+  impl_->sub_thread = std::thread([this] {
+    kernel::name_this_thread("keel-dds-sub");
+    impl_->sub_loop();
+  });
 }
 
 void Bridge::stop() {
@@ -298,6 +305,10 @@ void Bridge::emit(const kernel::TickContext& ctx) noexcept {
     io.write_errors = m.write_errors.load(std::memory_order_relaxed);
     io.control_received = m.control_received.load(std::memory_order_relaxed);
     io.control_dropped = m.control_dropped.load(std::memory_order_relaxed);
+    if (m.feeds.io_alarms != nullptr) {
+      io.log_write_failed = m.feeds.io_alarms->has(kernel::kIoAlarmLogWrite);
+      io.log_dropped_records = m.feeds.io_alarms->log_dropped_records.load(std::memory_order_relaxed);
+    }
     fill_health(*m.feeds.kernel, ctx, io, m.health_scratch);
     m.health_ring.push(m.health_scratch);
     ++m.handed_off[idx(Topic::kHealth)];

@@ -11,6 +11,7 @@
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/../lib/tap.sh"
+plan 27  # 17 shell checks, 7 from the batch block, 3 for the rig
 . "$here/../panels_can/can_lib.sh"
 keel=${KEEL_BIN:?}/keel
 tmp=$(mktemp -d /tmp/keel-demo.XXXXXX)
@@ -19,7 +20,7 @@ cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
   rm -rf "$tmp"
 }
-trap cleanup EXIT
+at_exit cleanup
 last_json() { tail -n 1 "$1" | /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read()); print($2)"; }
 
 # --- live, as make run does (the gateway on free ports: shared test machines) ---------------
@@ -86,7 +87,7 @@ check "fresh keys every run (no compiled-in secret)" \
 # 045 at 200 s; 60 m, 180 at 330 s. The SSN turns at about 0.6 deg/s on 20 deg of rudder
 # and rises at about 0.4 m/s at 7 deg of pitch, so by 200 s she is at periscope depth and
 # near 090, by 330 s on 045; a hand helmsman keeps depth within a couple of metres.
-/usr/bin/python3 - "$tmp/demo.csv" "$tmp/batch.out" <<'PY'
+tap_run /usr/bin/python3 - "$tmp/demo.csv" "$tmp/batch.out" <<'PY'
 import csv, json, sys
 r = [{k: float(v) for k, v in x.items()} for x in csv.DictReader(open(sys.argv[1]))]
 d = json.loads(open(sys.argv[2]).read().strip().splitlines()[-1])

@@ -4,15 +4,16 @@
 # the track is; a bad CSV is refused with one line naming file:line (exit 3).
 set -uo pipefail
 . "$(dirname "$0")/../lib/tap.sh"
+plan 8  # 5 shell checks, 3 from the picture block
 keel=${KEEL_BIN:?}/keel
 root=${KEEL_ROOT:?}
 tmp=$(mktemp -d /tmp/keel-plot.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 (cd "$root" && "$keel" batch --scenario config/scenarios/turning-circle-20deg-150rpm.toml --out "$tmp/tc.csv" --quiet >/dev/null)
 "$root/tools/plot" "$tmp/tc.csv" -o "$tmp/tc.png" 2>"$tmp/err"
 check "tools/plot run.csv -o out.png exits 0 ($(head -c 200 "$tmp/err"))" test $? -eq 0
 check "out.png is a PNG" test "$(head -c 8 "$tmp/tc.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a
-/usr/bin/python3 - "$tmp/tc.png" <<'PY'
+tap_run /usr/bin/python3 - "$tmp/tc.png" <<'PY'
 import sys
 import matplotlib.image as mpimg
 im = mpimg.imread(sys.argv[1])

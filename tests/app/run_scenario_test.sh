@@ -6,10 +6,11 @@
 # the live log gives the same state_hash.
 set -uo pipefail
 . "$(dirname "$0")/../lib/tap.sh"
+plan 11
 . "$(dirname "$0")/../panels_can/can_lib.sh"
 keel=${KEEL_BIN:?}/keel
 tmp=$(mktemp -d /tmp/keel-runscn.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 j() { tail -n 1 "$1" | /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read()); print($2)"; }
 "$keel" keygen "$tmp/keys.toml" --station 1:helm --station 2:ood >/dev/null
 cat >"$tmp/live.toml" <<'TOML'

@@ -6,10 +6,12 @@
 # exit 5; the check itself refuses malformed expectations with file:line: key.
 set -uo pipefail
 . "$(dirname "$0")/../lib/tap.sh"
+scenarios=("${KEEL_ROOT:?}"/config/scenarios/*.toml)
+plan $((11 + ${#scenarios[@]}))  # one per shipped scenario, then 11
 keel=${KEEL_BIN:?}/keel
 root=${KEEL_ROOT:?}
 tmp=$(mktemp -d /tmp/keel-check.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 "$keel" keygen "$tmp/keys.toml" --station 1:a --station 2:b --station 3:c >/dev/null
 
 n=0

@@ -3,6 +3,7 @@
 // The last line on stdout of run, batch and replay is one JSON summary object.
 #include <cmath>
 #include <csignal>
+#include <ctime>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "app/cli.hpp"
 #include "app/run_config.hpp"
 #include "app/scenario_check.hpp"
 #include "app/summary.hpp"
@@ -27,11 +29,19 @@
 #include "hal/realtime.hpp"
 #include "kernel/crew/auth.hpp"
 #include "kernel/status.hpp"
+#include "kernel/thread_name.hpp"
 
 namespace {
 
 using keel::ExitCode;
 std::atomic<bool> g_stop{false};
+// main()'s first instant (CLOCK_MONOTONIC, ns): start-up to the first tick is measured from it.
+int64_t g_main_entry_ns = 0;
+int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
 
 void on_signal(int) { g_stop.store(true); }
 
@@ -81,9 +91,10 @@ std::optional<std::string> effective_config(const CommonRun& o, keel::config::Di
   std::string base = keel::app::kEmbeddedConfig;
   std::string name = "embedded default (config/keel.toml)";
   if (!o.config_path.empty()) {
-    auto text = keel::config::read_file(o.config_path);
+    std::string why;
+    auto text = keel::config::read_file(o.config_path, why);
     if (!text) {
-      diag.error(o.config_path, 0, "", "cannot read file");
+      diag.error(o.config_path, 0, "", why);
       return std::nullopt;
     }
     base = *text;
@@ -140,13 +151,15 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   topo.freeze();
   std::atomic<bool> rt_done{!realtime};
   std::thread kernel_thread([&] {
+    keel::kernel::name_this_thread("keel-kernel");
     if (realtime) {
       topo.realtime = keel::hal::apply_realtime(topo.config().realtime);
       rt_done.store(true, std::memory_order_release);
     }
+    topo.startup_ms = static_cast<double>(monotonic_ns() - g_main_entry_ns) / 1e6;
     topo.run(g_stop);
   });
-  keel::app::StatusPrinter printer(topo.kernel(), o.quiet || progress);
+  keel::app::StatusPrinter printer(topo.kernel(), o.quiet || progress, &topo.io_alarms());
   bool warned = false;
   size_t narrated = 0;  // demo script steps printed
   auto narrate = [&] {
@@ -377,7 +390,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   if (!o.scenario_path.empty()) {
     auto stext = files.get(o.scenario_path);
     if (!stext) {
-      std::cerr << o.scenario_path << ": cannot read scenario\n";
+      std::cerr << o.scenario_path << ": cannot read scenario: " << files.last_error() << '\n';
       return code(ExitCode::kBadConfiguration);
     }
     scenario = keel::config::load_scenario(*stext, o.scenario_path, diag);
@@ -472,7 +485,14 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   opt.csv_path = o.csv_path;
   opt.csv_interval_s = scenario ? scenario->output_interval_s : 0.0;
   if (o.duration_s > 0) {
-    opt.max_ticks = static_cast<uint64_t>(std::llround(o.duration_s * cfg.kernel.rate_hz));
+    // Simulated seconds (README): a live run frozen by DIS Stop/Freeze runs on until its
+    // simulated time reaches the duration; batch has no freeze, its tick count is the same.
+    const uint64_t ticks = static_cast<uint64_t>(std::llround(o.duration_s * cfg.kernel.rate_hz));
+    if (mode == keel::app::Mode::kBatch) {
+      opt.max_ticks = ticks;
+    } else {
+      opt.max_sim_time_ns = static_cast<int64_t>(ticks) * static_cast<int64_t>(std::llround(1e9 / cfg.kernel.rate_hz));
+    }
   }
   auto topo = keel::app::Topology::build(cfg, opt, files, diag);
   if (!topo) {
@@ -523,8 +543,8 @@ int cmd_replay(const std::string& path, bool quiet) {
     return code(ExitCode::kBadConfiguration);
   }
   if (!log->complete) {
-    std::cerr << "keel replay: " << path << ": no end record (run was cut short); replaying "
-              << log->ticks << " ticks\n";
+    std::cerr << "keel replay: " << log->end_note << "; replaying the " << log->ticks
+              << " complete ticks (the summary says replay_partial)\n";
   }
   if (log->dropped_records > 0) {
     std::cerr << "keel replay: " << path << ": " << log->dropped_records
@@ -566,9 +586,10 @@ int cmd_check_config(const std::vector<std::string>& paths) {
   for (const auto& p : paths) {
     keel::config::Diagnostics diag;
     keel::config::FileBundle files;
-    auto text = keel::config::read_file(p);
+    std::string why;
+    auto text = keel::config::read_file(p, why);
     if (!text) {
-      std::cerr << p << ": cannot read file\n";
+      std::cerr << p << ": " << why << '\n';
       rc = code(ExitCode::kBadConfiguration);
       continue;
     }
@@ -586,9 +607,10 @@ int cmd_check_config(const std::vector<std::string>& paths) {
 // keel import-uuvmodel FILE.H: a legacy UUVmodel.H coefficient file -> Keel vehicle file.
 int cmd_import_uuvmodel(const std::string& path, const std::string& out_path, const std::string& name,
                         const std::string& label, const std::string& branch_name) {
-  auto text = keel::config::read_file(path);
+  std::string why;
+  auto text = keel::config::read_file(path, why);
   if (!text) {
-    std::cerr << path << ": cannot read file\n";
+    std::cerr << path << ": " << why << '\n';
     return code(ExitCode::kBadConfiguration);
   }
   const auto branch = branch_name == "si" ? keel::config::UuvBranch::kSi : keel::config::UuvBranch::kBritish;
@@ -653,22 +675,29 @@ int cmd_keygen(const std::string& path, const std::vector<std::string>& stations
 }  // namespace
 
 int main(int argc, char** argv) {
+  g_main_entry_ns = monotonic_ns();
+  {
+    std::string err;  // before any thread: sized stacks instead of 8 MB each (all locked)
+    if (!keel::hal::set_default_thread_stack(keel::hal::kThreadStackBytes, err)) {
+      std::cerr << "keel: warning: " << err << '\n';
+    }
+  }
   CLI::App app{"Keel: a deterministic real-time submarine simulation kernel"};
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 ok, 2 usage, 3 bad configuration, 4 runtime fault, 5 a --check failed.");
 
   CommonRun run_opts;
   auto add_common = [](CLI::App* sub, CommonRun& o) {
     sub->add_option("--config", o.config_path, "Run configuration (TOML); default: embedded config/keel.toml")
         ->check(CLI::ExistingFile);
     sub->add_option("--rate", o.rate_hz, "Tick rate in Hz (10..1000)")->check(CLI::Range(10.0, 1000.0));
-    sub->add_option("--duration", o.duration_s, "Stop after this many simulated seconds")
+    sub->add_option("--duration", o.duration_s,
+                    "Stop after this many simulated seconds (time frozen by DIS Stop/Freeze does not count)")
         ->check(CLI::PositiveNumber);
     sub->add_flag("--quiet", o.quiet, "No status line on stderr");
     sub->add_option("--log", o.log_path, "Record every input and tick hash to this input log");
     sub->add_flag("--crew-bench-mode", o.crew_bench_mode,
                   "Crew inputs are NOT authenticated (bench wiring only; shown in the master state)");
-    sub->add_option("--crew-keys", o.crew_keys, "Crew key file (overrides crew.toml's keys)");
+    sub->add_option("--crew-keys,--key-file", o.crew_keys, "Crew key file (overrides crew.toml's keys)");
     sub->add_option("--sea-state", o.sea_state, "WMO sea state 0..9 (overrides [sea] state)")->check(CLI::Range(0, 9));
     sub->add_option("--sea-seed", o.sea_seed, "Wave realisation seed (overrides [sea] seed)")->check(CLI::NonNegativeNumber);
     sub->add_option("--wind-from", o.wind_from_deg, "Wind and waves from, degrees true (overrides [sea] wind_from_deg)")
@@ -754,16 +783,8 @@ int main(int argc, char** argv) {
   keygen->add_option("--station", keygen_stations, "Station as ID or ID:NAME (repeat)")->required();
   keygen->add_flag("--force", keygen_force, "Replace an existing file");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "keel: " << e.what() << " (try --help)\n";
-    return code(ExitCode::kUsage);
-  }
+  keel::app::cli_conventions(app, "keel");
+  if (const int rc = keel::app::parse_cli(app, argc, argv, "keel"); rc >= 0) return rc;
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
