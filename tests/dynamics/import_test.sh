@@ -38,8 +38,12 @@ for pair in "A:SUBOFFmodel.H:suboff.toml:Appendix A (SUBOFFmodel.H):DARPA SUBOFF
     nok "appendix $app import differs from config/vehicles/$vfile"
     head -20 "$tmp/diff"
   fi
-  if diff "$tmp/$vfile" "$root/config/vehicles/$vfile" >/dev/null; then
-    ok "appendix $app import is config/vehicles/$vfile byte for byte"
+  # The shipped file is the import byte for byte, followed only by Keel's own sections
+  # (e.g. [periscope], which the legacy files do not have): never a changed imported line.
+  n=$(stat -c %s "$tmp/$vfile")
+  if head -c "$n" "$root/config/vehicles/$vfile" | cmp -s - "$tmp/$vfile" &&
+     ! tail -c "+$((n + 1))" "$root/config/vehicles/$vfile" | grep -qxE '\[(appendix|stations)\]'; then
+    ok "appendix $app import is config/vehicles/$vfile byte for byte (Keel's own sections after it)"
   else
     nok "appendix $app import is not config/vehicles/$vfile byte for byte"
   fi
