@@ -33,7 +33,7 @@ for line in sys.stdin:
 sys.exit(1)' "$2"
   return "${PIPESTATUS[1]}"
 }
-rudder_deg() { /usr/bin/python3 -c 'import json, math, sys; print("%.4f" % math.degrees(json.loads(sys.stdin.read())["rudder_rad"]))'; }
+rudder_deg() { /usr/bin/python3 -c 'import json, math, sys; print("%.6f" % math.degrees(json.loads(sys.stdin.read())["rudder_rad"]))'; }
 
 before=$(until_sample vehicle_state 'True' | rudder_deg)
 # Started directly (not through the function): $! must be keel-panel itself, for the signal.
@@ -48,7 +48,7 @@ else
 fi
 after=$(until_sample vehicle_state 'math.degrees(s["rudder_rad"]) > 2.0' | rudder_deg)
 check "the vehicle's rudder moved: ${before:-?} deg before the order, ${after:-?} deg after (ordered 10)" \
-  /usr/bin/python3 -c 'import sys; b, a = float(sys.argv[1]), float(sys.argv[2]); sys.exit(0 if abs(b) < 0.01 and 2.0 < a <= 10.0001 else 1)' "${before:-nan}" "${after:-nan}"
+  /usr/bin/python3 -c 'import sys; b, a = float(sys.argv[1]), float(sys.argv[2]); sys.exit(0 if abs(b) < 0.01 and 2.0 <= a <= 10.0001 else 1)' "${before:-nan}" "${after:-nan}"
 
 # Refused: a tampered MAC, a wrong key, an unknown station (station 2's panel stays alive).
 panel --station 2 --role helmsman --set rudder_deg=-20 --tamper >/dev/null 2>"$T/t.err"
