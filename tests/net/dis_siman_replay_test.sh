@@ -7,7 +7,7 @@
 #    in the kernel and reproduces the state hash, the contact list and the refusal counts.
 set -uo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
-plan 14
+plan 15
 here=$(cd "$(dirname "$0")" && pwd)
 keel=${KEEL_BIN:?}/keel
 py=/usr/bin/python3
