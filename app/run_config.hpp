@@ -8,6 +8,7 @@
 #include "app/vehicle_setup.hpp"
 #include "app/scripted_ownship.hpp"
 #include "app/sensors_setup.hpp"
+#include "app/weapons_setup.hpp"
 #include "config/toml_reader.hpp"
 #include "dynamics/waves.hpp"
 #include "hal/realtime.hpp"
@@ -46,6 +47,7 @@ struct RunConfig {
   VehicleSetup vehicle;           // [vehicle]: the vehicle file and initial state
   panels_can::CanConfig can;     // [can]: console bus, candump log/replay
   SensorsSetup sensors;          // [sensors]: sonar file, visibility, seed (+ the vehicle's [periscope])
+  WeaponsSetup weapons;          // [weapons]: missions (+ the vehicle's [weapons] and the weapon files)
   std::string effective_text;  // the merged TOML this config was read from
 };
 

@@ -157,6 +157,14 @@ struct Bounds {
 bool summary_value(const nlohmann::json& j, const std::string& path, double& out, std::string& text) {
   const nlohmann::json* cur = &j;
   for (const auto& part : split(path, '/')) {
+    // A list element by its index ("weapons/detonations/0/result").
+    if (cur->is_array() && !part.empty() && part.find_first_not_of("0123456789") == std::string::npos &&
+        part.size() < 6) {
+      const size_t i = static_cast<size_t>(std::stoul(part));
+      if (i >= cur->size()) return false;
+      cur = &(*cur)[i];
+      continue;
+    }
     if (!cur->is_object() || !cur->contains(part)) {
       // A refusal reason never counted is absent from "rejected": it is 0.
       if (cur->is_object() && path.rfind("rejected/", 0) == 0) {

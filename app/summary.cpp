@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/vehicle_setup.hpp"
+#include "net/dis/dis_contacts.hpp"
 #include "config/scenario.hpp"
 #include "net/dis/dis_component.hpp"
 #include "net/dis/text.hpp"
@@ -188,6 +189,139 @@ nlohmann::ordered_json solution_json(const kernel::sensors::TmaSolution& s) {
           {"speed_sigma_kn", s.speed_sigma_mps * 3600.0 / 1852.0},
           {"rms_bearing_residual_deg", deg(s.rms_bearing_residual_rad)}};
 }
+std::string entity_text(const kernel::weapons::NetEntity& e) {
+  if (e.site == 0 && e.application == 0 && e.entity == 0) return "";
+  return std::to_string(e.site) + ":" + std::to_string(e.application) + ":" + std::to_string(e.entity);
+}
+
+const char* result_name(kernel::weapons::DetonationResult r) {
+  switch (r) {
+    case kernel::weapons::DetonationResult::kEntityImpact: return "entity_impact";
+    case kernel::weapons::DetonationResult::kDetonation: return "detonation";
+    case kernel::weapons::DetonationResult::kDud: return "none";
+    case kernel::weapons::DetonationResult::kWaterImpact: return "water_impact";
+  }
+  return "other";
+}
+
+const char* munition_name(kernel::weapons::WeaponKind k) {
+  switch (k) {
+    case kernel::weapons::WeaponKind::kTorpedo: return "heavyweight-torpedo";
+    case kernel::weapons::WeaponKind::kHarpoon: return "harpoon";
+    case kernel::weapons::WeaponKind::kTomahawk: return "tomahawk";
+    case kernel::weapons::WeaponKind::kNone: break;
+  }
+  return "none";
+}
+
+double round_to(double v, double q) { return std::round(v / q) * q; }
+
+nlohmann::ordered_json weapons_object(Topology& topo) {
+  namespace w = kernel::weapons;
+  const w::WeaponsComponent& wc = *topo.weapons();
+  const w::WeaponsReadout& r = wc.readout();
+  nlohmann::ordered_json j;
+  j["launched"] = wc.launched();
+  j["in_flight"] = wc.in_flight();
+  j["hits"] = r.hits;
+  nlohmann::ordered_json dets = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < wc.detonation_count(); ++i) {
+    const w::DetonationRecord& d = wc.detonation(i);
+    std::string target(d.marking.data());
+    if (target.empty()) target = entity_text(d.target);
+    if (target.empty() && d.kind == w::WeaponKind::kTomahawk && d.launch_index < wc.launch_count()) {
+      const uint8_t m = wc.launch(d.launch_index).mission;
+      for (size_t k = 0; k < wc.config().mission_count; ++k) {
+        if (wc.config().missions[k].number == m) target = std::string(wc.config().missions[k].name.data()) + " target";
+      }
+    }
+    dets.push_back({{"t_s", round_to(static_cast<double>(d.t_ns) * 1e-9, 0.001)},
+                    {"munition", munition_name(d.kind)},
+                    {"result", result_name(d.result)},
+                    {"target", target},
+                    {"target_entity", entity_text(d.target)},
+                    {"miss_m", round_to(d.miss_m, 0.01)},
+                    {"tube", d.tube}});
+  }
+  j["detonations"] = dets;
+  nlohmann::ordered_json launches = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < wc.launch_count(); ++i) {
+    const w::LaunchRecord& l = wc.launch(i);
+    nlohmann::ordered_json lj;
+    lj["t_s"] = round_to(static_cast<double>(l.t_ns) * 1e-9, 0.001);
+    lj["munition"] = munition_name(l.kind);
+    lj["tube"] = l.tube;
+    lj["entity"] = entity_text(l.id);
+    lj["event"] = l.event;
+    lj["course_deg"] = round_to(l.course_deg, 0.01);
+    nlohmann::ordered_json ph = nlohmann::ordered_json::object();
+    for (size_t p = 1; p < w::kPhaseCount; ++p) {
+      if (l.phase_t_ns[p] >= 0) ph[std::string(w::kPhaseNames[p])] = round_to(static_cast<double>(l.phase_t_ns[p]) * 1e-9, 0.001);
+    }
+    lj["phases"] = ph;
+    if (l.kind == w::WeaponKind::kTomahawk) {
+      lj["mission"] = l.mission;
+      nlohmann::ordered_json wp = nlohmann::ordered_json::array();
+      double worst = 0;
+      for (size_t k = 0; k < l.wp_reached && k < w::kMaxWaypoints; ++k) {
+        wp.push_back(round_to(l.wp_miss_m[k], 0.01));
+        worst = std::max(worst, l.wp_miss_m[k]);
+      }
+      lj["waypoint_miss_m"] = wp;
+      lj["waypoints_flown"] = l.wp_reached;
+      lj["worst_waypoint_miss_m"] = round_to(worst, 0.01);
+    }
+    launches.push_back(lj);
+  }
+  j["launches"] = launches;
+  nlohmann::ordered_json tubes = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < r.tube_count; ++i) {
+    tubes.push_back({{"tube", i + 1},
+                     {"state", std::string(w::kTubeStateNames[r.tubes[i].state])},
+                     {"weapon", std::string(w::kWeaponKindNames[r.tubes[i].weapon])}});
+  }
+  j["tubes"] = tubes;
+  j["stowed"] = {{"torpedo", r.stowed[1]}, {"harpoon", r.stowed[2]}, {"tomahawk", r.stowed[3]}};
+  nlohmann::ordered_json refused = nlohmann::ordered_json::object();
+  for (size_t i = 1; i < w::kRefusalCount; ++i) {
+    const uint64_t n = wc.refusals(static_cast<w::Refusal>(i));
+    if (n > 0) refused[std::string(w::kRefusalReasons[i])] = n;
+  }
+  j["refused"] = refused;
+  j["last_refusal"] = std::string(w::kRefusalReasons[r.last_refusal]);
+  if (r.solution_valid) {
+    const w::FireControl& fc = wc.fire_control();
+    j["fire_control"] = {{"solution_source", r.solution_source == 2 ? "sensors" : "order"},
+                         {"valid", fc.valid},
+                         {"in_range", fc.in_range},
+                         {"target_range_m", round_to(fc.range_m, 0.1)},
+                         {"target_bearing_deg", round_to(r.target_bearing_deg, 0.01)},
+                         {"aob_deg", round_to(r.aob_deg, 0.01)},
+                         {"lead_deg", round_to(r.lead_deg, 0.001)},
+                         {"gyro_deg", round_to(r.gyro_deg, 0.01)},
+                         {"torpedo_course_deg", round_to(r.torpedo_course_deg, 0.01)},
+                         {"run_time_s", round_to(r.run_time_s, 0.1)}};
+  }
+  j["remote_detonations"] = wc.remote_detonations();
+  j["own_hits"] = wc.own_hits();
+  j["own_damage"] = r.damage;
+  j["wires_cut"] = wc.wires_cut();
+  // Every contact on the exercise now, with its damage (a scenario contact a weapon hit shows destroyed).
+  if (topo.dis() != nullptr) {
+    nlohmann::ordered_json cs = nlohmann::ordered_json::array();
+    const auto& table = topo.dis()->remote_entities();
+    for (size_t i = 0; i < table.size(); ++i) {
+      kernel::Contact c;
+      net::dis::contact_of(table[i], dynamics::NedOrigin(), c);
+      cs.push_back({{"marking", std::string(c.marking_view())},
+                    {"entity", std::to_string(c.site) + ":" + std::to_string(c.application) + ":" + std::to_string(c.entity)},
+                    {"destroyed", c.destroyed}});
+    }
+    j["contacts"] = cs;
+  }
+  return j;
+}
+
 nlohmann::ordered_json sensors_object(Topology& topo, bool history) {
   namespace se = kernel::sensors;
   const se::SensorsComponent& s = *topo.sensors();
@@ -426,6 +560,7 @@ std::string summary_json(Topology& topo) {
     j["can"] = c;
   }
   if (topo.sensors() != nullptr) j["sensors"] = sensors_object(topo, false);
+  if (topo.weapons() != nullptr) j["weapons"] = weapons_object(topo);
   if (auto* dds = topo.dds()) {
     const auto s = dds->stats();
     nlohmann::ordered_json d;

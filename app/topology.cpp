@@ -5,10 +5,12 @@
 #include <iostream>
 #include <numbers>
 
+#include "app/scenario_contacts.hpp"
 #include "app/scripted_ownship.hpp"
 #include "dynamics/frames.hpp"
 #include "net/dis/dis_component.hpp"
 #include "net/dis/dis_contacts.hpp"
+#include "net/dis/dis_weapons.hpp"
 #include "net/dis/udp_transport.hpp"
 
 #include "kernel/scenario_source.hpp"
@@ -93,6 +95,18 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     entries.reserve(timed.size());
     for (auto& ti : timed) entries.push_back({ti.at_ns, ti.kind, std::move(ti.bytes)});
     t->sources_.push_back(std::make_unique<kernel::ScenarioSource>(std::move(entries)));
+  }
+  // Scenario contacts: Keel simulates them and puts them on the exercise as Entity State
+  // PDUs (batch and live alike); a replay takes those PDUs from the input log.
+  if (opt.mode != Mode::kReplay && opt.scenario && !opt.scenario->contacts.empty()) {
+    if (t->dis_ == nullptr) {
+      diag.error(opt.scenario->file, opt.scenario->contacts.front().line, "contacts",
+                 "scenario contacts enter as DIS Entity State PDUs: [dis] enabled must be true");
+      return nullptr;
+    }
+    auto sc = std::make_unique<ScenarioContacts>(opt.scenario->contacts, cfg.dis, origin);
+    t->scenario_contacts_ = sc.get();
+    t->sources_.push_back(std::move(sc));
   }
   for (auto& s : t->sources_) t->kernel_->add_source(s.get());
 
@@ -187,13 +201,25 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
 
   // Sensors: after the vehicle and DIS in the step phase (own ship and contacts of this
   // tick); the crew copies their readout into the master state in emit.
+  if (t->dis_ != nullptr) t->contacts_ = std::make_unique<net::dis::DisContacts>(t->dis_->remote_entities(), origin);
   if (cfg.sensors.enabled) {
-    if (t->dis_ != nullptr) t->contacts_ = std::make_unique<net::dis::DisContacts>(t->dis_->remote_entities(), origin);
     auto s = std::make_unique<kernel::sensors::SensorsComponent>(cfg.sensors.config, t->controls_, t->ownship_,
                                                                  t->contacts_.get(), t->waves_, t->kernel_->rejections());
     t->sensors_ = s.get();
     t->crew_->set_sensor_readout(&s->readout());
     t->components_.push_back(std::move(s));
+  }
+
+  // Weapons: after the sensors in the step phase (own ship, contacts and a sent solution of
+  // this tick); the crew copies their readout into the master state in emit.
+  if (cfg.weapons.config.enabled) {
+    if (t->dis_ != nullptr) t->weapons_net_ = std::make_unique<net::dis::DisWeapons>(*t->dis_, origin);
+    auto w = std::make_unique<kernel::weapons::WeaponsComponent>(
+        cfg.weapons.config, t->controls_, t->ownship_, t->contacts_.get(), t->scenario_contacts_,
+        t->weapons_net_.get(), t->sensors_, t->crew_.get(), t->kernel_->rejections());
+    t->weapons_ = w.get();
+    t->crew_->set_weapons_readout(&w->readout());
+    t->components_.push_back(std::move(w));
   }
 
   // Components, in tick order.

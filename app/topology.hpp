@@ -31,13 +31,17 @@
 namespace keel::net::dis {
 class DisComponent;
 class DisContacts;
+class DisWeapons;
 class UdpTransport;
 }  // namespace keel::net::dis
 #include "kernel/sensors/sensors.hpp"
+#include "kernel/weapons/weapons.hpp"
 #include "net/dds/bridge.hpp"
 #include "panels_can/consoles.hpp"
 
 namespace keel::app {
+
+class ScenarioContacts;
 
 enum class Mode { kLive, kBatch, kReplay };
 
@@ -83,6 +87,10 @@ class Topology {
   CsvWriter* csv() noexcept { return csv_.get(); }
   // Periscope, sonar, trackers, target motion analysis (nullptr when [sensors] enabled = false).
   kernel::sensors::SensorsComponent* sensors() noexcept { return sensors_; }
+  // Tubes, torpedoes, missiles (nullptr without the vehicle's [weapons] or with [weapons] enabled = false).
+  kernel::weapons::WeaponsComponent* weapons() noexcept { return weapons_; }
+  // The scenario's [[contacts]] (nullptr when none, and in replays).
+  ScenarioContacts* scenario_contacts() noexcept { return scenario_contacts_; }
   // CAN: the console bus (live with [can] bus set), the candump replay, the decoder.
   hal::CanBus* can_bus() noexcept { return can_bus_.get(); }
   hal::CandumpReplaySource* can_replay() noexcept { return can_replay_.get(); }
@@ -134,6 +142,9 @@ class Topology {
   std::unique_ptr<net::dis::UdpTransport> dis_transport_;  // outlives the kernel's use of it
   std::unique_ptr<net::dis::DisContacts> contacts_;         // the DIS table as the sensors' contact list
   kernel::sensors::SensorsComponent* sensors_ = nullptr;    // owned by components_
+  std::unique_ptr<net::dis::DisWeapons> weapons_net_;       // the DIS component as the weapons' network
+  kernel::weapons::WeaponsComponent* weapons_ = nullptr;    // owned by components_
+  ScenarioContacts* scenario_contacts_ = nullptr;     // owned by sources_
   std::unique_ptr<net::dds::Bridge> dds_;  // live mode with [dds] enabled: source and last component
 };
 

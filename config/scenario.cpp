@@ -78,6 +78,52 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
     o.finish();
     sc.orders.push_back(std::move(ord));
   }
+  for (auto& c : root.tables("contacts")) {
+    ScenarioContact k;
+    k.line = c.line();
+    k.marking = c.string("marking");
+    if (k.marking.empty() || k.marking.size() > 11) c.error("marking", "1..11 ASCII characters");
+    const std::string type = c.string("entity_type");
+    {
+      static const std::regex re("^[0-9]{1,5}(\\.[0-9]{1,5}){1,6}$");
+      if (!std::regex_match(type, re)) {
+        c.error("entity_type", "'" + type + "': kind.domain.country.category[.sub[.specific[.extra]]] (SISO-REF-010)");
+      } else {
+        size_t i = 0, at = 0;
+        const uint32_t maxv[7] = {255, 255, 65535, 255, 255, 255, 255};
+        while (at <= type.size() && i < 7) {
+          const size_t dot = type.find('.', at);
+          const std::string part = type.substr(at, dot == std::string::npos ? std::string::npos : dot - at);
+          const unsigned long v = std::stoul(part);
+          if (v > maxv[i]) c.error("entity_type", "'" + type + "': field " + std::to_string(i + 1) + " out of range");
+          k.type[i++] = static_cast<uint32_t>(v);
+          if (dot == std::string::npos) break;
+          at = dot + 1;
+        }
+      }
+    }
+    k.force_id = static_cast<uint8_t>(c.integer("force_id", 0, 255, 2));
+    if (c.has("lat_deg") || c.has("lon_deg")) {
+      k.has_latlon = true;
+      k.lat_deg = c.number("lat_deg", -89.0, 89.0);
+      k.lon_deg = c.number("lon_deg", -180.0, 180.0);
+    } else {
+      k.north_m = c.number("north_m", -2e6, 2e6);
+      k.east_m = c.number("east_m", -2e6, 2e6);
+    }
+    k.depth_m = c.number("depth_m", 0.0, 1000.0, 0.0);
+    k.course_deg = c.number("course_deg", 0.0, 360.0);
+    k.speed_kn = c.number("speed_kn", 0.0, 60.0);
+    k.turn_rate_deg_s = c.number("turn_rate_deg_s", 0.01, 30.0, 1.0);
+    k.heartbeat_s = c.number("heartbeat_s", 0.1, 30.0, 1.0);
+    for (auto& w : c.tables("waypoints")) {
+      k.waypoints.emplace_back(w.number("north_m", -2e6, 2e6), w.number("east_m", -2e6, 2e6));
+      w.finish();
+    }
+    c.finish();
+    sc.contacts.push_back(std::move(k));
+  }
+  if (sc.contacts.size() > 255) root.error("contacts", "at most 255 scenario contacts");
   kernel::crew::read_claims_and_faults(root, sc.crew);
   read_scenario_checks(root, file, sc.duration_s, sc.checks);
   root.finish();

@@ -21,6 +21,7 @@
 // logged and arbitrated like any other input. Errors: "file:line: key: what is wrong".
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -42,6 +43,38 @@ struct ScenarioOrder {
   kernel::crew::ScenarioCrewOrder crew;
 };
 
+// A scenario contact ([[contacts]]): another ship or submarine that Keel itself simulates and
+// puts on the exercise as DIS Entity State PDUs (app/scenario_contacts.hpp), so batch and
+// live runs see it through the same decode path as any remote simulator's entity.
+//
+//   [[contacts]]
+//   marking = "MERCHANT"        # up to 11 ASCII characters
+//   entity_type = "1.3.0.17"    # DIS kind.domain.country.category[.sub[.specific[.extra]]]
+//   force_id = 3                # 1 friendly, 2 opposing, 3 neutral (default 2)
+//   north_m = 4000              # start, about the [world] origin (or lat_deg, lon_deg)
+//   east_m = 0
+//   depth_m = 0                 # optional (a submarine contact)
+//   course_deg = 90
+//   speed_kn = 12
+//   turn_rate_deg_s = 1.0       # optional: how fast it turns onto a route leg
+//   heartbeat_s = 1.0           # optional: Entity State period
+//   [[contacts.waypoints]]      # optional route, flown in order, then on the last leg's course
+//   north_m = 4000
+//   east_m = 8000
+struct ScenarioContact {
+  uint32_t line = 0;
+  std::string marking;
+  std::array<uint32_t, 7> type{};  // kind, domain, country, category, sub, specific, extra
+  uint8_t force_id = 2;
+  bool has_latlon = false;
+  double lat_deg = 0, lon_deg = 0;
+  double north_m = 0, east_m = 0, depth_m = 0;
+  double course_deg = 0, speed_kn = 0;
+  double turn_rate_deg_s = 1.0;
+  double heartbeat_s = 1.0;
+  std::vector<std::pair<double, double>> waypoints;  // north_m, east_m
+};
+
 struct Scenario {
   std::string file;
   std::string vehicle;  // "" = the run configuration's vehicle
@@ -54,6 +87,7 @@ struct Scenario {
   std::vector<ScenarioOrder> orders;                    // sorted by t_s (stable)
   kernel::crew::ScenarioCrew crew;                      // [[claims]], [[faults]] (crew's)
   ScenarioChecks checks;                                // [[expect]], [[reference]] (keel batch --check)
+  std::vector<ScenarioContact> contacts;                // [[contacts]]
 };
 
 inline constexpr const char* kInitialKeys[] = {"north_m",   "east_m",      "depth_m",   "roll_deg",

@@ -168,6 +168,10 @@ std::optional<VehicleFile> load_vehicle(Table root, Diagnostics& diag) {
     t->finish();
   }
   if (auto t = root.table("periscope", false)) read_periscope(*t, p.hull_height_m, vf.periscope);
+  if (auto t = root.table("weapons", false)) {
+    vf.has_weapons = true;
+    read_weapons_table(*t, vf.weapons, vf.weapon_files);
+  }
   if (auto t = root.table("surface")) {
     p.surface_damping_ratio = t->quantity("damping_ratio", Dimension::kNone, 0.0, 2.0, true);
     t->finish();

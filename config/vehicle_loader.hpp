@@ -16,7 +16,9 @@
 
 #include "config/toml_reader.hpp"
 #include "dynamics/params.hpp"
+#include "config/weapons_loader.hpp"
 #include "kernel/sensors/sensors_config.hpp"
+#include "kernel/weapons/weapons_config.hpp"
 
 namespace keel::config {
 
@@ -25,6 +27,9 @@ struct VehicleFile {
   std::string origin;
   dynamics::VehicleParams params;
   kernel::sensors::PeriscopeConfig periscope;  // [periscope] (optional: present = false)
+  bool has_weapons = false;                    // [weapons] (optional: no tubes)
+  kernel::weapons::LoadOut weapons;
+  WeaponFiles weapon_files;
 };
 
 // Reads a vehicle file held in memory (`file` names it in messages).

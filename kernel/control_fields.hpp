@@ -59,6 +59,18 @@ enum class Field : uint8_t {
   kStadimeterHeightM,
   kTmaTracker,
   kSolutionSend,
+  // Weapons Officer: tube orders, the target solution the TDC works from, how a torpedo is aimed
+  kLoadWeapon,
+  kTubeLoad,
+  kTubeFlood,
+  kTubeDoorOpen,
+  kTubeDoorShut,
+  kTdcBearingDeg,
+  kTdcRangeM,
+  kTdcCourseDeg,
+  kTdcSpeedKn,
+  kTdcEnter,
+  kTorpedoAim,
   kCount
 };
 inline constexpr size_t kFieldCount = static_cast<size_t>(Field::kCount);
@@ -80,6 +92,8 @@ inline constexpr std::array<std::string_view, 9> kEotNames{
     "ahead_flank",  "back_1_3",  "back_2_3",  "back_full"};
 inline constexpr std::array<std::string_view, 2> kPeriscopeNames{"lower", "raise"};
 inline constexpr std::array<std::string_view, 2> kZoomNames{"low", "high"};
+inline constexpr std::array<std::string_view, 3> kLoadWeaponNames{"torpedo", "harpoon", "tomahawk"};
+inline constexpr std::array<std::string_view, 2> kTorpedoAimNames{"gyro", "tdc"};
 
 struct FieldInfo {
   Field field;
@@ -122,6 +136,17 @@ inline constexpr std::array<FieldInfo, kFieldCount> kFields{{
     {Field::kStadimeterHeightM, "stadimeter_height_m", FieldKind::kNumber, 0, 60, "m", {}, 0},
     {Field::kTmaTracker, "tma_tracker", FieldKind::kNumber, 0, 16, "", {}, 0},
     {Field::kSolutionSend, "solution_send", FieldKind::kEvent, 0, 1, "", {}, 0},
+    {Field::kLoadWeapon, "load_weapon", FieldKind::kEnum, 0, 2, "", kLoadWeaponNames, 0},
+    {Field::kTubeLoad, "tube_load", FieldKind::kEvent, 0, 1, "", {}, 0},
+    {Field::kTubeFlood, "tube_flood", FieldKind::kEvent, 0, 1, "", {}, 0},
+    {Field::kTubeDoorOpen, "tube_door_open", FieldKind::kEvent, 0, 1, "", {}, 0},
+    {Field::kTubeDoorShut, "tube_door_shut", FieldKind::kEvent, 0, 1, "", {}, 0},
+    {Field::kTdcBearingDeg, "tdc_bearing_deg", FieldKind::kNumber, 0, 360, "deg", {}, 0},
+    {Field::kTdcRangeM, "tdc_range_m", FieldKind::kNumber, 0, 60000, "m", {}, 0},
+    {Field::kTdcCourseDeg, "tdc_course_deg", FieldKind::kNumber, 0, 360, "deg", {}, 0},
+    {Field::kTdcSpeedKn, "tdc_speed_kn", FieldKind::kNumber, 0, 40, "kn", {}, 0},
+    {Field::kTdcEnter, "tdc_enter", FieldKind::kEvent, 0, 1, "", {}, 0},
+    {Field::kTorpedoAim, "torpedo_aim", FieldKind::kEnum, 0, 1, "", kTorpedoAimNames, 0},
 }};
 
 constexpr const FieldInfo& info(Field f) noexcept { return kFields[static_cast<size_t>(f)]; }

@@ -25,4 +25,4 @@ $(GEN)/net/dds/embedded_loopback.cpp: config/cyclonedds-loopback.xml mk/dds.mk
 
 # Both outputs are kept (make would delete a pattern rule's side product as intermediate).
 .SECONDARY: $(DDS_GEN_C) $(DDS_GEN_H)
-$(GEN)/net/idl/master_state.c $(GEN)/net/idl/master_state.h: net/idl/station_status.idl net/idl/sensor_readout.idl
+$(GEN)/net/idl/master_state.c $(GEN)/net/idl/master_state.h: net/idl/station_status.idl net/idl/sensor_readout.idl net/idl/weapons_readout.idl

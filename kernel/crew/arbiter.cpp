@@ -493,6 +493,9 @@ void Arbiter::emit(const TickContext& ctx) noexcept {
   if (!cfg_.keys_loaded) alarms |= kAlarmNoKeys;
   // I/O alarms are shown, never hashed (the master state is not part of the state hash).
   if (io_alarms_ != nullptr && io_alarms_->has(kIoAlarmLogWrite)) alarms |= kAlarmLogWriteFailed;
+  if (weapons_readout_ != nullptr && (weapons_readout_->alarms & weapons::kAlarmOwnShipHit) != 0) {
+    alarms |= kAlarmOwnShipHit;
+  }
   m.alarms = alarms;
   m.lost_station = lost_station_;
   m.station_count = static_cast<uint8_t>(station_count_);
@@ -518,6 +521,7 @@ void Arbiter::emit(const TickContext& ctx) noexcept {
     st.last_counter = s.id == kScenarioStation ? 0 : auth_.last_counter(s.id);
   }
   if (sensor_readout_ != nullptr) m.sensors = *sensor_readout_;
+  if (weapons_readout_ != nullptr) m.weapons = *weapons_readout_;
   master_box_.write(m);
   for (size_t i = 0; i < ring_count_; ++i) rings_[i]->push(m);
 }

@@ -74,6 +74,8 @@ class Arbiter final : public Component {
   MasterRing* add_master_reader();
   // Configure phase: the sensors' readout (kernel/sensors), copied into every master state.
   void set_sensor_readout(const sensors::SensorReadout* readout) noexcept { sensor_readout_ = readout; }
+  // The weapons' readout (kernel/weapons), copied into every master state in emit.
+  void set_weapons_readout(const weapons::WeaponsReadout* readout) noexcept { weapons_readout_ = readout; }
 
   [[nodiscard]] std::string_view name() const noexcept override { return "crew"; }
   void freeze() override;
@@ -195,6 +197,7 @@ class Arbiter final : public Component {
 
   MasterState master_{};
   const sensors::SensorReadout* sensor_readout_ = nullptr;
+  const weapons::WeaponsReadout* weapons_readout_ = nullptr;
   Mailbox<MasterState> master_box_;
   std::array<std::unique_ptr<MasterRing>, kMaxMasterReaders> rings_{};
   size_t ring_count_ = 0;

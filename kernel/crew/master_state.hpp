@@ -15,6 +15,7 @@
 #include "kernel/crew/auth.hpp"
 #include "kernel/crew/roles.hpp"
 #include "kernel/sensors/readout.hpp"
+#include "kernel/weapons/readout.hpp"
 
 namespace keel::kernel::crew {
 
@@ -26,6 +27,7 @@ enum Alarm : uint32_t {
   kAlarmBenchMode = 1u << 3,         // authentication is off (bench mode)
   kAlarmNoKeys = 1u << 4,            // no key file: only the scenario station can act
   kAlarmLogWriteFailed = 1u << 5,    // the input log cannot be written (an I/O alarm, not hashed)
+  kAlarmOwnShipHit = 1u << 6,        // a Detonation within lethal range of the own ship (kernel/weapons)
 };
 
 struct StationStatus {
@@ -56,6 +58,7 @@ struct MasterState {
   uint64_t refused_total = 0;                 // crew refusals since start (all reasons)
   std::array<StationStatus, kMaxStations + 1> stations{};  // [0] = scenario station
   sensors::SensorReadout sensors{};  // periscope, last mark, trackers, solution (kernel/sensors)
+  weapons::WeaponsReadout weapons{};  // tubes, load, fire control, last refusal (kernel/weapons)
 };
 
 }  // namespace keel::kernel::crew

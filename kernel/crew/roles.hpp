@@ -133,6 +133,18 @@ inline constexpr std::array<Authority, kFieldCount> kAuthority{{
     {Field::kStadimeterHeightM, Role::kOod, RangeRule::kClamp},
     {Field::kTmaTracker, Role::kOod, RangeRule::kRefuse},
     {Field::kSolutionSend, Role::kOod, RangeRule::kRefuse},
+    // Weapons Officer: tube orders (on the selected tube), the TDC's target solution, aim.
+    {Field::kLoadWeapon, Role::kWeapons, RangeRule::kRefuse},
+    {Field::kTubeLoad, Role::kWeapons, RangeRule::kRefuse},
+    {Field::kTubeFlood, Role::kWeapons, RangeRule::kRefuse},
+    {Field::kTubeDoorOpen, Role::kWeapons, RangeRule::kRefuse},
+    {Field::kTubeDoorShut, Role::kWeapons, RangeRule::kRefuse},
+    {Field::kTdcBearingDeg, Role::kWeapons, RangeRule::kWrap360},
+    {Field::kTdcRangeM, Role::kWeapons, RangeRule::kClamp},
+    {Field::kTdcCourseDeg, Role::kWeapons, RangeRule::kWrap360},
+    {Field::kTdcSpeedKn, Role::kWeapons, RangeRule::kClamp},
+    {Field::kTdcEnter, Role::kWeapons, RangeRule::kRefuse},
+    {Field::kTorpedoAim, Role::kWeapons, RangeRule::kRefuse},
 }};
 
 constexpr const Authority& authority(Field f) noexcept { return kAuthority[static_cast<size_t>(f)]; }

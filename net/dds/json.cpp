@@ -124,6 +124,23 @@ J to_json(const MasterStateMsg& m) {
         {"t_ns", so.t_ns}, {"range_m", so.range_m}, {"range_sigma_m", so.range_sigma_m},
         {"bearing_deg", so.bearing_deg}, {"course_deg", so.course_deg}, {"course_sigma_deg", so.course_sigma_deg},
         {"speed_kn", so.speed_kn}, {"speed_sigma_kn", so.speed_sigma_kn}}}};
+  const auto& we = m.weapons;
+  J tubes = J::array();
+  for (uint32_t i = 0; i < we.tube_count && i < 8; ++i) {
+    tubes.push_back({{"state", we.tubes[i].state}, {"weapon", we.tubes[i].weapon}, {"remaining_s", we.tubes[i].remaining_s}});
+  }
+  j["weapons"] = {{"tube_count", we.tube_count}, {"last_refusal", we.last_refusal},
+                  {"solution_valid", we.solution_valid}, {"solution_source", we.solution_source},
+                  {"fc_valid", we.fc_valid}, {"fc_in_range", we.fc_in_range}, {"damage", we.damage},
+                  {"alarms", we.alarms},
+                  {"stowed", {{"torpedo", we.stowed[1]}, {"harpoon", we.stowed[2]}, {"tomahawk", we.stowed[3]}}},
+                  {"launched", we.launched}, {"in_flight", we.in_flight}, {"detonations", we.detonations},
+                  {"hits", we.hits}, {"refusals", we.refusals}, {"own_hits", we.own_hits}, {"tubes", tubes},
+                  {"solution_bearing_deg", we.solution_bearing_deg}, {"solution_range_m", we.solution_range_m},
+                  {"solution_course_deg", we.solution_course_deg}, {"solution_speed_kn", we.solution_speed_kn},
+                  {"target_bearing_deg", we.target_bearing_deg}, {"target_range_m", we.target_range_m},
+                  {"aob_deg", we.aob_deg}, {"lead_deg", we.lead_deg}, {"gyro_deg", we.gyro_deg},
+                  {"torpedo_course_deg", we.torpedo_course_deg}, {"run_time_s", we.run_time_s}};
   return j;
 }
 

@@ -63,7 +63,8 @@ void fill_master_state(const kernel::crew::MasterState& s, MasterStateMsg& o) no
                     crew::kAlarmAutohelmEngaged == keel_msgs_msg_MasterState_Constants_ALARM_AUTOHELM_ENGAGED &&
                     crew::kAlarmBenchMode == keel_msgs_msg_MasterState_Constants_ALARM_BENCH_MODE &&
                     crew::kAlarmNoKeys == keel_msgs_msg_MasterState_Constants_ALARM_NO_KEYS &&
-                    crew::kAlarmLogWriteFailed == keel_msgs_msg_MasterState_Constants_ALARM_LOG_WRITE_FAILED,
+                    crew::kAlarmLogWriteFailed == keel_msgs_msg_MasterState_Constants_ALARM_LOG_WRITE_FAILED &&
+                    crew::kAlarmOwnShipHit == keel_msgs_msg_MasterState_Constants_ALARM_OWN_SHIP_HIT,
                 "alarm bits");
   o.tick = s.tick;
   o.t_sample_ns = s.t_sample_ns;
@@ -93,6 +94,47 @@ void fill_master_state(const kernel::crew::MasterState& s, MasterStateMsg& o) no
     b.last_counter = a.last_counter;
   }
   fill_sensor_readout(s.sensors, o.sensors);
+  const kernel::weapons::WeaponsReadout& a = s.weapons;
+  keel_msgs_msg_dds__WeaponsReadout_& b = o.weapons;
+  static_assert(std::tuple_size_v<decltype(a.tubes)> == keel_msgs_msg_WeaponsReadout_Constants_MAX_TUBES,
+                "WeaponsReadout_.tubes: kernel::weapons::kMaxTubes");
+  static_assert(kernel::weapons::kAlarmOwnShipHit == keel_msgs_msg_WeaponsReadout_Constants_ALARM_OWN_SHIP_HIT &&
+                    kernel::weapons::kAlarmWireCut == keel_msgs_msg_WeaponsReadout_Constants_ALARM_WIRE_CUT,
+                "weapons alarm bits");
+  b.tube_count = a.tube_count;
+  b.last_refusal = a.last_refusal;
+  b.solution_valid = a.solution_valid;
+  b.solution_source = a.solution_source;
+  b.fc_valid = a.fc_valid;
+  b.fc_in_range = a.fc_in_range;
+  b.damage = a.damage;
+  b.reserved = 0;
+  b.alarms = a.alarms;
+  for (size_t i = 0; i < a.stowed.size(); ++i) b.stowed[i] = a.stowed[i];
+  b.launched = a.launched;
+  b.in_flight = a.in_flight;
+  b.detonations = a.detonations;
+  b.hits = a.hits;
+  b.refusals = a.refusals;
+  b.own_hits = a.own_hits;
+  for (size_t i = 0; i < a.tubes.size(); ++i) {
+    b.tubes[i].state = a.tubes[i].state;
+    b.tubes[i].weapon = a.tubes[i].weapon;
+    b.tubes[i].reserved = 0;
+    b.tubes[i].reserved2 = 0;
+    b.tubes[i].remaining_s = a.tubes[i].remaining_s;
+  }
+  b.solution_bearing_deg = a.solution_bearing_deg;
+  b.solution_range_m = a.solution_range_m;
+  b.solution_course_deg = a.solution_course_deg;
+  b.solution_speed_kn = a.solution_speed_kn;
+  b.target_bearing_deg = a.target_bearing_deg;
+  b.target_range_m = a.target_range_m;
+  b.aob_deg = a.aob_deg;
+  b.lead_deg = a.lead_deg;
+  b.gyro_deg = a.gyro_deg;
+  b.torpedo_course_deg = a.torpedo_course_deg;
+  b.run_time_s = a.run_time_s;
 }
 
 void fill_sensor_readout(const kernel::sensors::SensorReadout& a, keel_msgs_msg_dds__SensorReadout_& b) noexcept {

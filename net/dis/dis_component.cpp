@@ -105,7 +105,13 @@ void DisComponent::handle_pdu(Error e, const AnyPdu& p, const kernel::TickContex
     case PduType::kStartResume:
     case PduType::kStopFreeze: handle_siman(p, ctx); break;
     case PduType::kFire: ++stats_.fire_received; break;
-    case PduType::kDetonation: ++stats_.detonation_received; break;
+    case PduType::kDetonation:
+      ++stats_.detonation_received;
+      if (!(p.detonation.firing.site == cfg_.id.site && p.detonation.firing.application == cfg_.id.application) &&
+          remote_det_count_ < kMaxRemoteDetonations) {
+        remote_dets_[remote_det_count_++] = {p.detonation.firing, p.detonation.location_m, p.detonation.result};
+      }
+      break;
     case PduType::kSetData:
     case PduType::kData:
     case PduType::kComment:
@@ -184,6 +190,7 @@ void DisComponent::emit(const kernel::TickContext& ctx) noexcept {
     frozen_behavior_ = kDefaultFrozenBehavior;
     resume_pending_ = false;
   }
+  remote_det_count_ = 0;  // the weapons read them in step
   if (!cfg_.enabled) return;
   if (ctx.frozen && (frozen_behavior_ & kTransmitUpdates) == 0) return;
   const int64_t tick_time_ns = static_cast<int64_t>(ctx.tick) * ctx.dt_ns;
@@ -197,8 +204,14 @@ void DisComponent::emit(const kernel::TickContext& ctx) noexcept {
 }
 
 EventId DisComponent::send_fire(const FireRequest& f, const kernel::TickContext& ctx) noexcept {
+  EventId e;
+  send_fire_at(f, ctx.sim_time_ns, e);
+  return e;
+}
+
+void DisComponent::send_fire_at(const FireRequest& f, int64_t t_ns, EventId& event) noexcept {
   Fire p;
-  p.header = header_now(ctx.sim_time_ns);
+  p.header = header_now(t_ns);
   p.firing = cfg_.id;
   p.target = f.target;
   p.munition = f.munition;
@@ -212,12 +225,24 @@ EventId DisComponent::send_fire(const FireRequest& f, const kernel::TickContext&
   const size_t n = encode(p, tx_buf_);
   ++stats_.fire_sent;
   transmit(std::span<const uint8_t>(tx_buf_.data(), n));
-  return p.event;
+  event = p.event;
 }
 
 void DisComponent::send_detonation(const DetonationRequest& d, const kernel::TickContext& ctx) noexcept {
+  send_detonation_at(d, ctx.sim_time_ns);
+}
+
+void DisComponent::send_entity_state(EntityState& es, int64_t t_ns) noexcept {
+  es.header = header_now(t_ns);
+  const size_t n = encode(es, tx_buf_);
+  if (n == 0) return;
+  ++stats_.weapon_es_sent;
+  transmit(std::span<const uint8_t>(tx_buf_.data(), n));
+}
+
+void DisComponent::send_detonation_at(const DetonationRequest& d, int64_t t_ns) noexcept {
   Detonation p;
-  p.header = header_now(ctx.sim_time_ns);
+  p.header = header_now(t_ns);
   p.firing = cfg_.id;
   p.target = d.target;
   p.munition = d.munition;
@@ -257,6 +282,7 @@ void DisComponent::hash_state(kernel::StateHasher& h) const noexcept {
   h.boolean(resume_pending_);
   h.u64(stats_.siman_refused);
   h.u64(next_event_);
+  h.u64(stats_.weapon_es_sent);
 }
 
 void DisComponent::status(kernel::StatusFigures& out) const noexcept {

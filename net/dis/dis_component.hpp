@@ -54,6 +54,7 @@ struct DisStats {
   uint64_t fire_received = 0, detonation_received = 0;
   uint64_t datum_pdus = 0, datum_bytes = 0;
   uint64_t es_sent = 0, fire_sent = 0, detonation_sent = 0;
+  uint64_t weapon_es_sent = 0;  // Entity State PDUs of weapons in flight
   uint64_t tx_refused = 0;  // the sink could not queue (ring full): I/O, not hashed
 };
 
@@ -94,6 +95,21 @@ class DisComponent final : public kernel::Component {
   // Weapons (kernel thread): queue a Fire PDU now; returns its event id (for the Detonation).
   EventId send_fire(const FireRequest& f, const kernel::TickContext& ctx) noexcept;
   void send_detonation(const DetonationRequest& d, const kernel::TickContext& ctx) noexcept;
+  // Weapons: an Entity State of a weapon in flight (header filled here). t_ns: its sample time.
+  void send_entity_state(EntityState& es, int64_t t_ns) noexcept;
+  void send_fire_at(const FireRequest& f, int64_t t_ns, EventId& event) noexcept;
+  void send_detonation_at(const DetonationRequest& d, int64_t t_ns) noexcept;
+  // The own ship's damage appearance (0..3).
+  void set_own_damage(uint8_t level) noexcept { own_entity_.set_damage(level); }
+  // Detonations from other simulations decoded this tick (cleared at the end of emit).
+  struct RemoteDetonation {
+    EntityId firing;
+    Vec3d location_ecef_m;
+    uint8_t result = 0;
+  };
+  static constexpr size_t kMaxRemoteDetonations = 32;
+  [[nodiscard]] size_t remote_detonation_count() const noexcept { return remote_det_count_; }
+  [[nodiscard]] const RemoteDetonation& remote_detonation(size_t i) const noexcept { return remote_dets_[i]; }
 
   // The contact list (periscope, weapons): read-only.
   [[nodiscard]] const EntityTable& remote_entities() const noexcept { return table_; }
@@ -128,6 +144,8 @@ class DisComponent final : public kernel::Component {
   bool resume_pending_ = false;  // Start/Resume taken; the kernel resumes at the next tick
   uint16_t next_event_ = 1;
   int64_t t_now_ns_ = 0;
+  std::array<RemoteDetonation, kMaxRemoteDetonations> remote_dets_{};
+  size_t remote_det_count_ = 0;
 };
 
 }  // namespace keel::net::dis

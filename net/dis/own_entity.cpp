@@ -72,6 +72,7 @@ SendReason OwnEntity::update(const kernel::OwnShip& own, bool frozen, int64_t ti
     if (own.surfaced && cfg_.lights_when_surfaced) app |= kAppearanceRunningLights;
   }
   if (frozen) app |= kAppearanceFrozen;
+  app |= static_cast<uint32_t>(damage_ & 0x3u) << 3;  // general appearance bits 3-4: damage
   out.appearance = app;
 
   if (!have_sent_) {
@@ -114,6 +115,7 @@ void OwnEntity::hash_state(kernel::StateHasher& h) const noexcept {
   h.f64(dr_.p0_ecef_m.z());
   for (uint64_t n : sent_by_reason_) h.u64(n);
   h.u64(invalid_);
+  h.u64(damage_);
 }
 
 }  // namespace keel::net::dis

@@ -53,6 +53,10 @@ class OwnEntity {
   [[nodiscard]] uint64_t sent_count(SendReason r) const noexcept { return sent_by_reason_[static_cast<size_t>(r)]; }
   [[nodiscard]] uint64_t invalid_samples() const noexcept { return invalid_; }
   void hash_state(kernel::StateHasher& h) const noexcept;
+  // Damage shown in the appearance (0 none, 1 slight, 2 moderate, 3 destroyed): a remote
+  // Detonation within lethal range of the own ship (kernel/weapons). A change is sent at once.
+  void set_damage(uint8_t level) noexcept { damage_ = level; }
+  [[nodiscard]] uint8_t damage() const noexcept { return damage_; }
 
  private:
   DisConfig cfg_;
@@ -64,6 +68,7 @@ class OwnEntity {
   double pos_err_m_ = 0, ori_err_rad_ = 0;
   uint64_t sent_by_reason_[6]{};
   uint64_t invalid_ = 0;
+  uint8_t damage_ = 0;
 };
 
 }  // namespace keel::net::dis

@@ -21,7 +21,7 @@ if /usr/bin/python3 - "$T/late.jsonl" <<'PY'
 import json, sys
 m = json.loads(open(sys.argv[1]).read())
 assert m["tick"] < 100, f"tick {m['tick']}: not the start-up sample (published after 2 s?)"
-assert len(m["controls"]) == 29 and len(m["holder"]) == 8, m
+assert len(m["controls"]) == 40 and len(m["holder"]) == 8, m
 assert m["holder"][:3] == [0, 0, 0], m["holder"]   # scenario station 0 holds every role at start
 assert m["stations"][0]["id"] == 0, m["stations"][0]
 PY

@@ -2,7 +2,7 @@
 # role holders, alarms, every station's status. DDS topic rt/keel/master_state (ROS 2
 # /keel/master_state), reliable, transient local, keep last 1: a late joiner gets the
 # current state at once. Matches net/idl/master_state.idl (keel_msgs::msg::dds_::MasterState_).
-uint8 FIELD_COUNT=29
+uint8 FIELD_COUNT=40
 uint8 MAX_ROLES=8
 uint8 MAX_STATIONS=33
 uint8 NO_STATION=255
@@ -13,11 +13,12 @@ uint32 ALARM_AUTOHELM_ENGAGED=4
 uint32 ALARM_BENCH_MODE=8
 uint32 ALARM_NO_KEYS=16
 uint32 ALARM_LOG_WRITE_FAILED=32
+uint32 ALARM_OWN_SHIP_HIT=64
 
 uint64 tick
 int64 t_sample_ns
 uint64 control_generation
-float64[29] controls
+float64[40] controls
 float64 ordered_course_deg
 float64 ordered_depth_m
 float64 ordered_speed_kn
@@ -31,3 +32,4 @@ uint8 station_count
 uint64 refused_total
 StationStatus[33] stations
 SensorReadout sensors
+WeaponsReadout weapons
