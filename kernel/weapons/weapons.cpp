@@ -39,6 +39,25 @@ double turn_toward(double heading, double wanted, double max_step) noexcept {
 double approach(double v, double wanted, double max_step) noexcept {
   return v + std::clamp(wanted - v, -max_step, max_step);
 }
+// The course to intercept a target at (dn, de) moving at (vn, ve) at speed v (the collision
+// triangle); the bearing to it when there is none.
+double intercept_course(double dn, double de, double vn, double ve, double v) noexcept {
+  const double a = vn * vn + ve * ve - v * v, b = 2.0 * (dn * vn + de * ve), c = dn * dn + de * de;
+  double t = -1;
+  if (std::fabs(a) < 1e-12) {
+    if (b < 0) t = -c / b;
+  } else {
+    const double disc = b * b - 4 * a * c;
+    if (disc >= 0) {
+      const double r = std::sqrt(disc);
+      const double t1 = (-b - r) / (2 * a), t2 = (-b + r) / (2 * a);
+      const double lo = std::fmin(t1, t2), hi = std::fmax(t1, t2);
+      t = lo > 0 ? lo : (hi > 0 ? hi : -1);
+    }
+  }
+  if (t > 0) return wrap_2pi(std::atan2(de + ve * t, dn + vn * t));
+  return wrap_2pi(std::atan2(de, dn));
+}
 const MissileSpec& missile_spec(const WeaponsConfig& c, WeaponKind k) noexcept {
   return k == WeaponKind::kTomahawk ? c.tomahawk : c.harpoon;
 }
@@ -77,6 +96,8 @@ void Weapon::hash(StateHasher& h) const noexcept {
   h.f64(wire_course_ctl);
   h.f64(wire_depth_ctl);
   h.f64(wp_best_m);
+  h.f64(last_tgt_north_m);
+  h.f64(last_tgt_east_m);
 }
 
 WeaponsComponent::WeaponsComponent(const WeaponsConfig& cfg, const ControlState& controls, const OwnShip& own,
@@ -556,10 +577,17 @@ void WeaponsComponent::step_torpedo(Weapon& w, double dt_s, int64_t t_ns) noexce
       w.target = {best.site, best.application, best.entity};
       w.has_target = true;
       if (w.phase != Phase::kHome) enter_phase(w, Phase::kHome, t_ns);
-      w.ordered_course_rad = wrap_2pi(std::atan2(best.pos_ned_m[1] - w.east_m, best.pos_ned_m[0] - w.north_m));
+      // Lead pursuit: the collision course on the contact's own motion (pure pursuit when
+      // the torpedo cannot close); remember where it was for a re-attack if it is lost.
+      w.ordered_course_rad = intercept_course(best.pos_ned_m[0] - w.north_m, best.pos_ned_m[1] - w.east_m,
+                                              best.vel_ned_mps[0], best.vel_ned_mps[1], w.speed_mps);
+      w.last_tgt_north_m = best.pos_ned_m[0];
+      w.last_tgt_east_m = best.pos_ned_m[1];
       w.ordered_depth_m = std::clamp(-contact_up_m(best), s.min_depth_m, s.max_depth_m);
     } else if (w.phase == Phase::kHome) {
+      // Lost (overran it, or it left the cone): re-attack, searching back toward where it was.
       w.has_target = false;
+      w.base_course_rad = wrap_2pi(std::atan2(w.last_tgt_east_m - w.east_m, w.last_tgt_north_m - w.north_m));
       enter_phase(w, Phase::kSearch, t_ns);
     }
     if (w.phase == Phase::kSearch && s.search_period_s > 0) {

@@ -87,6 +87,7 @@ struct Weapon {
   double base_course_rad = 0;  // torpedo search / Harpoon bearing
   double run_m = 0, range_m = 0;
   double start_north_m = 0, start_east_m = 0;
+  double last_tgt_north_m = 0, last_tgt_east_m = 0;  // torpedo: where the homed contact was last seen
   int64_t t_launch_ns = 0, t_phase_ns = 0, next_es_ns = 0;
   double wire_course_ctl = 0, wire_depth_ctl = 0;  // control values the wire last passed on
   double wp_best_m = 1e300;                        // closest approach to next_wp so far
