@@ -277,6 +277,52 @@ void ConsoleEmulator::on_frame(const hal::CanFrame& f, int64_t now_ms) noexcept 
       v.holder[kRoleWeapons] = u8(s::weapons_holder);
       break;
     }
+    case dbc::kMsTubes: {
+      namespace s = dbc::MsTubes;
+      const size_t states[4] = {s::tube1_state, s::tube2_state, s::tube3_state, s::tube4_state};
+      const size_t weapons[4] = {s::tube1_weapon, s::tube2_weapon, s::tube3_weapon, s::tube4_weapon};
+      for (size_t i = 0; i < 4; ++i) {
+        v.tube_state[i] = u8(states[i]);
+        v.tube_weapon[i] = u8(weapons[i]);
+      }
+      v.stowed_torpedo = u8(s::stowed_torpedo);
+      v.stowed_harpoon = u8(s::stowed_harpoon);
+      v.stowed_tomahawk = u8(s::stowed_tomahawk);
+      v.weapons_refusal = u8(s::last_refusal);
+      v.in_flight = u8(s::in_flight);
+      v.alarm_own_ship_hit = u8(s::alarm_own_ship_hit) != 0;
+      v.alarm_wire_cut = u8(s::alarm_wire_cut) != 0;
+      v.own_damage = u8(s::damage);
+      setc(Field::kLoadWeapon, s::load_weapon);
+      setc(Field::kTorpedoAim, s::torpedo_aim);
+      setc(Field::kTubeLoad, s::tube_load);
+      setc(Field::kTubeFlood, s::tube_flood);
+      setc(Field::kTubeDoorOpen, s::tube_door_open);
+      setc(Field::kTubeDoorShut, s::tube_door_shut);
+      setc(Field::kTdcEnter, s::tdc_enter);
+      break;
+    }
+    case dbc::kMsTdc: {
+      namespace s = dbc::MsTdc;
+      setc(Field::kTdcBearingDeg, s::tdc_bearing_deg);
+      setc(Field::kTdcRangeM, s::tdc_range_m);
+      setc(Field::kTdcCourseDeg, s::tdc_course_deg);
+      setc(Field::kTdcSpeedKn, s::tdc_speed_kn);
+      v.solution_entered = u8(s::solution_entered) != 0;
+      v.solution_source = u8(s::solution_source);
+      break;
+    }
+    case dbc::kMsFireControl: {
+      namespace s = dbc::MsFireControl;
+      v.fc_valid = u8(s::fc_valid) != 0;
+      v.fc_in_range = u8(s::fc_in_range) != 0;
+      v.gyro_deg = sig(f, *m, s::gyro_deg);
+      v.lead_deg = sig(f, *m, s::lead_deg);
+      v.run_time_s = sig(f, *m, s::run_time_s);
+      v.fc_range_m = sig(f, *m, s::target_range_m);
+      v.aob_deg = sig(f, *m, s::aob_deg);
+      break;
+    }
     case dbc::kMsCrew: {
       namespace s = dbc::MsCrew;
       v.holder[kRoleHelm] = u8(s::helm_holder);

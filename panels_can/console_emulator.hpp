@@ -61,6 +61,13 @@ struct MasterView {
     uint32_t observations = 0;
   };
   std::array<TrackerRow, 16> trackers{};
+  // MsTubes, MsTdc, MsFireControl: the torpedo room and the TDC (kernel/weapons).
+  std::array<uint8_t, 4> tube_state{}, tube_weapon{};
+  uint8_t stowed_torpedo = 0, stowed_harpoon = 0, stowed_tomahawk = 0, weapons_refusal = 0, in_flight = 0;
+  uint8_t own_damage = 0, solution_source = 0;
+  bool alarm_own_ship_hit = false, alarm_wire_cut = false, solution_entered = false;
+  bool fc_valid = false, fc_in_range = false;
+  double gyro_deg = 0, lead_deg = 0, run_time_s = 0, fc_range_m = 0, aob_deg = 0;
   std::array<uint8_t, 3> holder{kHolderNone, kHolderNone, kHolderNone};
   bool alarm_console_lost = false, alarm_inputs_refused = false, alarm_autohelm = false;
   bool alarm_bench_mode = false, alarm_no_keys = false;

@@ -354,6 +354,59 @@ size_t CanMasterOut::encode_master(const crew::MasterState& ms, std::span<hal::C
     emit_frame(b);
   }
   {
+    const auto& w = ms.weapons;
+    ConsoleFrameBuilder b(dbc::kMessages[dbc::kMsTubes], 0);
+    namespace s = dbc::MsTubes;
+    const size_t states[4] = {s::tube1_state, s::tube2_state, s::tube3_state, s::tube4_state};
+    const size_t weapons[4] = {s::tube1_weapon, s::tube2_weapon, s::tube3_weapon, s::tube4_weapon};
+    for (size_t i = 0; i < 4; ++i) {
+      put(b, states[i], w.tubes[i].state);
+      put(b, weapons[i], w.tubes[i].weapon);
+    }
+    put(b, s::stowed_torpedo, w.stowed[1]);
+    put(b, s::stowed_harpoon, w.stowed[2]);
+    put(b, s::stowed_tomahawk, w.stowed[3]);
+    put(b, s::last_refusal, w.last_refusal);
+    put(b, s::in_flight, static_cast<double>(w.in_flight));
+    put(b, s::alarm_own_ship_hit, (w.alarms & kernel::weapons::kAlarmOwnShipHit) ? 1 : 0);
+    put(b, s::alarm_wire_cut, (w.alarms & kernel::weapons::kAlarmWireCut) ? 1 : 0);
+    put(b, s::damage, w.damage);
+    put(b, s::load_weapon, ctl(Field::kLoadWeapon));
+    put(b, s::torpedo_aim, ctl(Field::kTorpedoAim));
+    put(b, s::tube_load, ctl(Field::kTubeLoad));
+    put(b, s::tube_flood, ctl(Field::kTubeFlood));
+    put(b, s::tube_door_open, ctl(Field::kTubeDoorOpen));
+    put(b, s::tube_door_shut, ctl(Field::kTubeDoorShut));
+    put(b, s::tdc_enter, ctl(Field::kTdcEnter));
+    emit_frame(b);
+  }
+  {
+    const auto& w = ms.weapons;
+    ConsoleFrameBuilder b(dbc::kMessages[dbc::kMsTdc], 0);
+    namespace s = dbc::MsTdc;
+    // The control positions (what the Weapons Officer is setting) and whether one was entered.
+    put(b, s::tdc_bearing_deg, ctl(Field::kTdcBearingDeg));
+    put(b, s::tdc_range_m, ctl(Field::kTdcRangeM));
+    put(b, s::tdc_course_deg, ctl(Field::kTdcCourseDeg));
+    put(b, s::tdc_speed_kn, ctl(Field::kTdcSpeedKn));
+    put(b, s::solution_entered, w.solution_valid);
+    put(b, s::solution_source, w.solution_source);
+    emit_frame(b);
+  }
+  {
+    const auto& w = ms.weapons;
+    ConsoleFrameBuilder b(dbc::kMessages[dbc::kMsFireControl], 0);
+    namespace s = dbc::MsFireControl;
+    put(b, s::fc_valid, w.fc_valid);
+    put(b, s::fc_in_range, w.fc_in_range);
+    put(b, s::gyro_deg, std::clamp(w.gyro_deg, -180.0, 180.0));
+    put(b, s::lead_deg, std::clamp(w.lead_deg, -51.2, 51.1));
+    put(b, s::run_time_s, std::clamp(w.run_time_s, 0.0, 4095.0));
+    put(b, s::target_range_m, std::clamp(w.target_range_m, 0.0, 65535.0));
+    put(b, s::aob_deg, std::clamp(w.aob_deg, -180.0, 180.0));
+    emit_frame(b);
+  }
+  {
     ConsoleFrameBuilder b(dbc::kMessages[dbc::kMsCrew], 0);
     namespace s = dbc::MsCrew;
     put(b, s::helm_holder, holder(crew::Role::kHelmsman));
@@ -403,7 +456,7 @@ void CanMasterOut::emit(const kernel::TickContext& ctx) noexcept {
   last_generation_ = gen;
   last_bus_state_ = shown;
   last_master_ns_ = t;
-  std::array<hal::CanFrame, 24 + crew::kMaxStations + 1> frames{};
+  std::array<hal::CanFrame, 27 + crew::kMaxStations + 1> frames{};
   const size_t n = encode_master(arbiter_.last_master(), frames);
   for (size_t i = 0; i < n; ++i) {
     if (tx_->transmit(frames[i])) {

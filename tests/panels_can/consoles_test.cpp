@@ -321,7 +321,7 @@ TEST(CanConsoles, MasterStateGoesOutEveryPeriodAndOnChange) {
   rig.add(12, rig.frame(dbc::kHelmSurfaces, 1, {{"rudder_deg", 3.0}}));
   rig.start();
   rig.run(2);  // tick 0: first period; tick 1: the claim changes the holder (on change)
-  const size_t per_send = 9 + 1;  // nine frames (with MsMark, MsSolution) + one MsStation for the configured station
+  const size_t per_send = 12 + 1;  // twelve frames (with MsMark, MsSolution, MsTubes, MsTdc, MsFireControl) + one MsStation for the configured station
   UNSIGNED_LONGS_EQUAL(2 * per_send, rig.tx.frames.size());
   rig.run(9);  // ticks 2..10: a period (100 ms) after the last send (tick 1): tick 6
   UNSIGNED_LONGS_EQUAL(3 * per_send, rig.tx.frames.size());

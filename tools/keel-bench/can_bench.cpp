@@ -151,7 +151,7 @@ BENCHMARK(BM_CanDecodeAuthPerFrame)->Iterations(kTicks)->Unit(benchmark::kMicros
 
 void BM_CanEncodeMasterState(benchmark::State& state) {
   Bench b;
-  std::array<hal::CanFrame, 8 + crew::kMaxStations + 1> frames{};
+  std::array<hal::CanFrame, 27 + crew::kMaxStations + 1> frames{};
   size_t n = 0;
   for (auto _ : state) {
     n = b.out->encode_master(b.arb->last_master(), frames);

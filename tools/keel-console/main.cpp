@@ -16,8 +16,11 @@
 // ordered depth, +/- ordered speed, f/a forward/aft vents, b blow, h autohelm, p raise/
 // lower the periscope, [ ] azimuth, PgUp/PgDn elevation, z zoom, m mark, t TMA tracker,
 // s send the solution to fire control. Weapons: t tube,
-// Left/Right torpedo course, Up/Down torpedo depth, +/- torpedo speed, f fire,
-// y Tomahawk mission, l Tomahawk launch, [ ] Harpoon bearing, h Harpoon launch.
+// Left/Right torpedo course, Up/Down torpedo depth, +/- torpedo speed, a aim (gyro/TDC),
+// f fire, w weapon to load, L load, o flood, d open / s shut the muzzle door, b/B n/N k/K
+// v/V the TDC's bearing, range, course and speed, e enter the solution, y Tomahawk
+// mission, l Tomahawk launch, [ ] Harpoon bearing, h Harpoon launch. The panel shows
+// every tube, the load left, the TDC's gyro angle, lead, AOB and run time, the last refusal.
 //
 // Headless commands: "claim ROLE", "release ROLE", "set FIELD VALUE", "nudge FIELD DELTA",
 // "press FIELD", "wait SECONDS", "status", "quit" (ROLE: helm|ood|weapons).
@@ -333,23 +336,47 @@ void draw_weapons(App& a, int y, int x, int w, bool focus) {
   const MasterView& m = a.emu->master();
   ConsoleEmulator& e = *a.emu;
   const bool held = e.holds(kRoleWeapons);
+  static const char* kTube[] = {"empty", "reload", "loaded", "flood", "flooded", "opening", "OPEN", "fired", "shutting"};
+  static const char* kWeapon[] = {"-", "TORP", "HARP", "TLAM"};
+  static const char* kLoad[] = {"torpedo", "harpoon", "tomahawk"};
+  static const char* kRefusal[] = {"",         "tube empty",  "not flooded", "door shut",  "too deep",
+                                   "too fast", "no solution", "role not held", "load exhausted", "out of range",
+                                   "wrong weapon", "tube busy", "no mission", "pool full"};
   box_title(y, x, 20, w, kRoleNames[2], focus, held);
-  mvprintw(y + 1, x + 2, "Weapons: %s", holder_text(m.holder[kRoleWeapons], e.station()).c_str());
+  mvprintw(y + 1, x + 2, "Weapons: %s   in flight %u%s%s", holder_text(m.holder[kRoleWeapons], e.station()).c_str(),
+           m.in_flight, m.alarm_own_ship_hit ? "  ** OWN SHIP HIT **" : "", m.alarm_wire_cut ? "  wire cut" : "");
   const int tube = static_cast<int>(std::lround(e.value(Field::kTube)));
-  mvprintw(y + 3, x + 2, "TUBES  ");
-  for (int t = 1; t <= 4; ++t) printw(t == tube ? "[%d] " : " %d  ", t);
-  mvprintw(y + 5, x + 2, "TORPEDO  course %6.1f deg", e.value(Field::kTorpedoCourseDeg));
-  mvprintw(y + 6, x + 2, "         depth  %6.0f m", e.value(Field::kTorpedoDepthM));
-  mvprintw(y + 7, x + 2, "         speed  %6.0f kn", e.value(Field::kTorpedoSpeedKn));
-  mvprintw(y + 8, x + 2, "         %s", e.value(Field::kTorpedoFire) != 0 ? "** FIRE **" : "[ fire ]");
-  mvprintw(y + 10, x + 2, "TOMAHAWK mission %d  %s", static_cast<int>(std::lround(e.value(Field::kTomahawkMission))),
+  mvprintw(y + 2, x + 2, "TUBES ");
+  for (int t = 1; t <= 4; ++t) {
+    const auto i = static_cast<size_t>(t - 1);
+    printw(t == tube ? "[%d %s %s] " : " %d %s %s  ", t, kWeapon[std::min<uint8_t>(m.tube_weapon[i], 3)],
+           kTube[std::min<uint8_t>(m.tube_state[i], 8)]);
+  }
+  mvprintw(y + 3, x + 2, "LOAD torp %u harp %u tlam %u   next: %s", m.stowed_torpedo, m.stowed_harpoon,
+           m.stowed_tomahawk, kLoad[std::min<long>(std::lround(e.value(Field::kLoadWeapon)), 2)]);
+  mvprintw(y + 5, x + 2, "TORPEDO  gyro %5.1f deg  depth %3.0f m  speed %2.0f kn  aim %s  %s",
+           e.value(Field::kTorpedoCourseDeg), e.value(Field::kTorpedoDepthM), e.value(Field::kTorpedoSpeedKn),
+           e.value(Field::kTorpedoAim) != 0 ? "TDC" : "gyro", e.value(Field::kTorpedoFire) != 0 ? "** FIRE **" : "");
+  mvprintw(y + 6, x + 2, "TDC in  B %05.1f R %5.0f m C %05.1f S %4.1f kn %s", e.value(Field::kTdcBearingDeg),
+           e.value(Field::kTdcRangeM), e.value(Field::kTdcCourseDeg), e.value(Field::kTdcSpeedKn),
+           m.solution_entered ? (m.solution_source == 2 ? "(sensors)" : "(order)") : "(none)");
+  if (m.fc_valid) {
+    mvprintw(y + 7, x + 2, "TDC out gyro %+6.1f lead %+5.1f AOB %+6.1f run %4.0f s R %5.0f m %s", m.gyro_deg,
+             m.lead_deg, m.aob_deg, m.run_time_s, m.fc_range_m, m.fc_in_range ? "IN RANGE" : "OUT OF RANGE");
+  } else {
+    mvprintw(y + 7, x + 2, "TDC out (no intercept)");
+  }
+  mvprintw(y + 9, x + 2, "TOMAHAWK mission %d  %s", static_cast<int>(std::lround(e.value(Field::kTomahawkMission))),
            e.value(Field::kTomahawkLaunch) != 0 ? "** LAUNCH **" : "[ launch ]");
-  mvprintw(y + 12, x + 2, "HARPOON  bearing %6.1f deg  %s", e.value(Field::kHarpoonBearingDeg),
+  mvprintw(y + 10, x + 2, "HARPOON  bearing %6.1f deg  %s", e.value(Field::kHarpoonBearingDeg),
            e.value(Field::kHarpoonLaunch) != 0 ? "** LAUNCH **" : "[ launch ]");
-  mvprintw(y + 14, x + 2, "Own ship  course %6.1f deg  depth %6.1f m", m.course_deg, m.depth_m);
-  mvprintw(y + 16, x + 2, "t tube <-/-> course Up/Dn depth +/- speed");
-  mvprintw(y + 17, x + 2, "f fire y mission l launch [ ] harpoon brg");
-  mvprintw(y + 18, x + 2, "h harpoon launch  c claim  r release");
+  mvprintw(y + 11, x + 2, "Own ship course %6.1f deg depth %6.1f m%s  last refusal: %s", m.course_deg, m.depth_m,
+           m.own_damage ? "  DAMAGED" : "", kRefusal[std::min<uint8_t>(m.weapons_refusal, 13)]);
+  mvprintw(y + 13, x + 2, "t tube <-/-> gyro Up/Dn depth +/- speed a aim f fire");
+  mvprintw(y + 14, x + 2, "w weapon L load o flood d door open s door shut");
+  mvprintw(y + 15, x + 2, "b/B tdc brg n/N range k/K course v/V speed e enter");
+  mvprintw(y + 16, x + 2, "y mission l launch [ ] harpoon brg h harpoon launch");
+  mvprintw(y + 17, x + 2, "c claim  r release");
 }
 
 void draw(App& a, int64_t t) {
@@ -468,6 +495,21 @@ bool handle_key(App& a, int ch, int64_t t) {
       case 'f': e.press(Field::kTorpedoFire, t); break;
       case 'y': e.set(Field::kTomahawkMission, std::fmod(e.value(Field::kTomahawkMission) + 1, 9.0)); break;
       case 'l': e.press(Field::kTomahawkLaunch, t); break;
+      case 'a': e.toggle(Field::kTorpedoAim); break;
+      case 'w': e.set(Field::kLoadWeapon, std::fmod(e.value(Field::kLoadWeapon) + 1, 3.0)); break;
+      case 'L': e.press(Field::kTubeLoad, t); break;
+      case 'o': e.press(Field::kTubeFlood, t); break;
+      case 'd': e.press(Field::kTubeDoorOpen, t); break;
+      case 's': e.press(Field::kTubeDoorShut, t); break;
+      case 'b': e.nudge(Field::kTdcBearingDeg, 1); break;
+      case 'B': e.nudge(Field::kTdcBearingDeg, -1); break;
+      case 'n': e.nudge(Field::kTdcRangeM, 100); break;
+      case 'N': e.nudge(Field::kTdcRangeM, -100); break;
+      case 'k': e.nudge(Field::kTdcCourseDeg, 5); break;
+      case 'K': e.nudge(Field::kTdcCourseDeg, -5); break;
+      case 'v': e.nudge(Field::kTdcSpeedKn, 1); break;
+      case 'V': e.nudge(Field::kTdcSpeedKn, -1); break;
+      case 'e': e.press(Field::kTdcEnter, t); break;
       case ']': e.nudge(Field::kHarpoonBearingDeg, 5); break;
       case '[': e.nudge(Field::kHarpoonBearingDeg, -5); break;
       case 'h': e.press(Field::kHarpoonLaunch, t); break;
