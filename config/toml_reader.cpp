@@ -25,6 +25,21 @@ void Diagnostics::error(std::string_view file, uint32_t line, std::string_view k
   lines_.push_back(std::move(s));
 }
 
+void Diagnostics::warning(std::string_view file, uint32_t line, std::string_view key,
+                          std::string_view what) {
+  std::string s(file);
+  s += ':';
+  s += std::to_string(line);
+  s += ": ";
+  if (!key.empty()) {
+    s += key;
+    s += ": ";
+  }
+  s += "warning: ";
+  s += what;
+  warnings_.push_back(std::move(s));
+}
+
 std::string Diagnostics::text() const {
   std::string out;
   for (const auto& l : lines_) {

@@ -23,6 +23,11 @@ namespace keel::config {
 class Diagnostics {
  public:
   void error(std::string_view file, uint32_t line, std::string_view key, std::string_view what);
+  // A warning: the file is usable, but something in it cannot mean what its author meant
+  // (a coefficient that can never act). "file:line: key: warning: what". Not an error:
+  // ok() stays true; check-config prints them.
+  void warning(std::string_view file, uint32_t line, std::string_view key, std::string_view what);
+  [[nodiscard]] const std::vector<std::string>& warnings() const noexcept { return warnings_; }
   [[nodiscard]] bool ok() const noexcept { return lines_.empty(); }
   [[nodiscard]] const std::vector<std::string>& lines() const noexcept { return lines_; }
   // All lines joined with '\n' (no trailing newline).
@@ -30,6 +35,7 @@ class Diagnostics {
 
  private:
   std::vector<std::string> lines_;
+  std::vector<std::string> warnings_;
 };
 
 class Document;

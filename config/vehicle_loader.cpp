@@ -3,7 +3,9 @@
 #include "config/sensors_loader.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <utility>
 
 #include "dynamics/model.hpp"
 
@@ -18,6 +20,91 @@ bool is_zero_coefficient(std::string_view n) {
     if (z == n) return true;
   }
   return false;
+}
+
+// Physical sanity of the coefficients (the sign table of docs/vehicle-schema.md): each
+// failure is an error naming the key and the rule; a control-surface term that can never
+// act (its surface is missing) is a warning naming the key.
+void check_coefficient_signs(Table& a, const dynamics::Coefficients& c) {
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  auto rule = [&](bool ok, std::string_view key, double v, const std::string& what) {
+    if (!ok) a.error(key, what + " (it is " + num(v) + ")");
+  };
+  // Added mass: the fluid adds mass and inertia, so each diagonal (nondimensional,
+  // M_A = -rho/2 L^n X_u_dot) is negative, or 0 where the set does not model it.
+  const std::pair<std::string_view, double> diag[] = {
+      {"X_u_dot", c.X_u_dot}, {"Y_v_dot", c.Y_v_dot}, {"Z_w_dot", c.Z_w_dot},
+      {"K_p_dot", c.K_p_dot}, {"M_q_dot", c.M_q_dot}, {"N_r_dot", c.N_r_dot}};
+  for (const auto& [k, v] : diag) {
+    rule(v <= 0.0, k, v,
+         "rule added-mass diagonals negative: an added-mass diagonal must be <= 0 (the fluid adds "
+         "mass: M_A = -rho/2 L^n * coefficient)");
+  }
+  rule(c.C_d0 > 0.0, "C_d0", c.C_d0,
+       "rule thrust forward: ahead rpm must push the boat forward (thrust rho/2 L^2 C_d0 s^2 n|n| "
+       "balances the resistance rho/2 L^2 C_d0 u|u|), so C_d0 must be > 0");
+  const dynamics::Surfaces sf = dynamics::surfaces_of(c);
+  if (sf.stern_rudder) {
+    rule(c.N_uu_delta_rs > 0.0, "N_uu_delta_rs", c.N_uu_delta_rs,
+         "rule right rudder yaws the bow to starboard: N_uu_delta_rs enters the yaw equation with a "
+         "minus sign (Brutzman: N = ... - u|u| N_uu_delta_rs delta_rs, delta_rs = -rudder), so the "
+         "file holds -dN'/d(delta_rs) and it must be > 0; a set written with +dN'/d(delta) has it "
+         "reversed");
+    rule(c.Y_uu_delta_rs >= 0.0, "Y_uu_delta_rs", c.Y_uu_delta_rs,
+         "rule right rudder pushes the stern to port: the stern rudder is aft of the origin, so the "
+         "side force that yaws the bow to starboard is to port (Y = u|u| Y_uu_delta_rs delta_rs, "
+         "delta_rs = -rudder): Y_uu_delta_rs must be >= 0");
+  }
+  if (sf.bow_rudder) {
+    rule(c.N_uu_delta_rb > 0.0, "N_uu_delta_rb", c.N_uu_delta_rb,
+         "rule right rudder yaws the bow to starboard: N = ... + u|u| N_uu_delta_rb delta_rb with "
+         "delta_rb = +rudder, so N_uu_delta_rb must be > 0");
+    rule(c.Y_uu_delta_rb >= 0.0, "Y_uu_delta_rb", c.Y_uu_delta_rb,
+         "rule right rudder pushes the bow to starboard: the bow rudder is forward of the origin "
+         "(Y = u|u| Y_uu_delta_rb delta_rb, delta_rb = +rudder): Y_uu_delta_rb must be >= 0");
+  }
+  if (sf.stern_planes) {
+    rule(c.M_uu_delta_stern < 0.0, "M_uu_delta_stern", c.M_uu_delta_stern,
+         "rule dive planes pitch the bow down: stern planes to dive (delta_s = +stern_planes) must "
+         "give a nose-down moment, so M_uu_delta_stern must be < 0");
+    rule(c.Z_uu_delta_s <= 0.0, "Z_uu_delta_s", c.Z_uu_delta_s,
+         "rule dive planes lift the stern: stern planes to dive push the stern up (Z < 0 aft of "
+         "the origin), so Z_uu_delta_s must be <= 0");
+  }
+  if (sf.bow_planes) {
+    rule(c.M_uu_delta_bow > 0.0, "M_uu_delta_bow", c.M_uu_delta_bow,
+         "rule dive planes pitch the bow down: fairwater planes to dive (delta_b = -fairwater) must "
+         "give a nose-down moment, so M_uu_delta_bow must be > 0");
+    rule(c.Z_uu_delta_b <= 0.0, "Z_uu_delta_b", c.Z_uu_delta_b,
+         "rule dive planes push the bow down: fairwater planes to dive push the bow down (Z > 0 "
+         "forward of the origin, delta_b = -fairwater), so Z_uu_delta_b must be <= 0");
+  }
+  // Terms of a surface the vehicle does not have can never act.
+  auto cannot_act = [&](std::string_view key, double v, bool has, const char* surface) {
+    if (v == 0.0 || has) return;
+    a.diagnostics().warning(a.file(), a.line_of(key), a.path(key),
+                            "is " + num(v) + " but can never act: the vehicle has no " + surface +
+                                " (its force and moment coefficients are 0), so Keel applies no "
+                                "term of it; set it to 0 or give the surface");
+  };
+  const bool rudder = sf.stern_rudder || sf.bow_rudder;
+  const char* rudders = "rudder (Y/N_uu_delta_rb, Y/N_uu_delta_rs)";
+  cannot_act("X_uu_delta_r_delta_r", c.X_uu_delta_r_delta_r, rudder, rudders);
+  cannot_act("X_ur_delta_rudder", c.X_ur_delta_rudder, rudder, rudders);
+  cannot_act("X_uv_delta_rudder", c.X_uv_delta_rudder, rudder, rudders);
+  const char* bow = "bow (fairwater) planes (Z_uu_delta_b, M_uu_delta_bow)";
+  cannot_act("X_uu_delta_b_delta_b", c.X_uu_delta_b_delta_b, sf.bow_planes, bow);
+  cannot_act("X_uq_delta_bow", c.X_uq_delta_bow, sf.bow_planes, bow);
+  cannot_act("X_uw_delta_bow", c.X_uw_delta_bow, sf.bow_planes, bow);
+  const char* stern = "stern planes (Z_uu_delta_s, M_uu_delta_stern)";
+  cannot_act("X_uu_delta_s_delta_s", c.X_uu_delta_s_delta_s, sf.stern_planes, stern);
+  cannot_act("X_uq_delta_stern", c.X_uq_delta_stern, sf.stern_planes, stern);
+  cannot_act("X_uw_delta_stern", c.X_uw_delta_stern, sf.stern_planes, stern);
+  cannot_act("K_uu_planes", c.K_uu_planes, sf.stern_planes || sf.bow_planes, "planes");
 }
 
 }  // namespace
@@ -97,6 +184,7 @@ std::optional<VehicleFile> load_vehicle(Table root, Diagnostics& diag) {
                  "applicable\", the propeller-wake epsilon terms are \"no longer used\")");
       }
     }
+    check_coefficient_signs(*a, p.c);
     // Stations.
     if (auto s = root.table("stations")) {
       auto xx = s->quantities("xx", D::kLength, 2, dynamics::kMaxStations, -L, L, true);
@@ -159,6 +247,13 @@ std::optional<VehicleFile> load_vehicle(Table root, Diagnostics& diag) {
     ac.fairwater_planes_limit_rad = t->quantity("fairwater_planes_limit", D::kAngle, 1e-3, 90 * kDeg, true);
     ac.fairwater_planes_rate_rps = t->quantity("fairwater_planes_rate", D::kAngularRate, 1e-4, 100.0, true);
     ac.shaft_time_constant_s = t->quantity("shaft_time_constant", D::kTime, 0.0, 1e3, true);
+    // Optional first-order lags of the surfaces behind their servo commands (0: none).
+    auto lag = [&](const char* key) {
+      return t->has(key) ? t->quantity(key, D::kTime, 0.0, 100.0, true) : 0.0;
+    };
+    ac.rudder_time_constant_s = lag("rudder_time_constant");
+    ac.stern_planes_time_constant_s = lag("stern_planes_time_constant");
+    ac.fairwater_planes_time_constant_s = lag("fairwater_planes_time_constant");
     auto eot = t->quantities("eot_rpm", D::kRotationRate, 9, 9, -p.max_rpm, p.max_rpm, true);
     for (size_t i = 0; i < eot.size() && i < ac.eot_rpm.size(); ++i) ac.eot_rpm[i] = eot[i];
     t->finish();
@@ -183,6 +278,23 @@ std::optional<VehicleFile> load_vehicle(Table root, Diagnostics& diag) {
     bool ok = mm.allFinite() && model.mass_inverse().allFinite();
     for (int i = 0; i < 6 && ok; ++i) ok = mm(i, i) > 0.0;
     if (ok) ok = std::fabs(mm.determinant()) > 0.0 && (mm * model.mass_inverse() - dynamics::Mat6::Identity()).norm() < 1e-6;
+    // Positive definite: the kinetic energy 1/2 nu' M nu of any motion is positive (the
+    // symmetric part of M, scaled to a unit diagonal, has a Cholesky factor).
+    if (ok) {
+      dynamics::Mat6 sym = 0.5 * (mm + mm.transpose());
+      const dynamics::Vec6 d = sym.diagonal().cwiseSqrt().cwiseInverse();
+      sym = d.asDiagonal() * sym * d.asDiagonal();
+      Eigen::LLT<dynamics::Mat6> llt(sym);
+      if (llt.info() != Eigen::Success) {
+        diag.error(root.file(), 1, "appendix",
+                   std::string("rule mass matrix positive definite: the mass matrix (rigid body + added "
+                               "mass) with the tanks ") +
+                       (level > 0 ? "flooded" : "empty") +
+                       " is not positive definite (some motion would have negative kinetic energy); "
+                       "check the inertias and the off-diagonal *_dot coefficients");
+        return std::nullopt;
+      }
+    }
     if (!ok) {
       diag.error(root.file(), 1, "appendix",
                  std::string("the mass matrix (rigid body + added mass) is not invertible with the tanks ") +

@@ -50,7 +50,7 @@ Eigen::Quaterniond quat_from_euler(double roll_rad, double pitch_rad, double hea
       .normalized();
 }
 
-Model::Model(const VehicleParams& p) : p_(p) {
+Model::Model(const VehicleParams& p) : p_(p), surf_(surfaces_of(p.c)) {
   const double rho2 = 0.5 * p_.rho_kgpm3;
   const double L = p_.length_m;
   l2_ = rho2 * L * L;
@@ -295,11 +295,16 @@ Vec6 Model::forces_at(const Vec6& nu, const Mat3& rot, double depth_m,
   const Coefficients& c = p_.c;
   const double u = nu[0], v = nu[1], w = nu[2], p = nu[3], q = nu[4], r = nu[5];
   const double uau = u * std::fabs(u);
-  // Control surfaces in Brutzman's variables (see the header for the conventions).
-  const double ds = held.stern_planes_rad;
-  const double db = -held.fairwater_planes_rad;
-  const double drs = -held.rudder_rad;
-  const double drb = held.rudder_rad;
+  // Control surfaces in Brutzman's variables (see the header for the conventions), each
+  // only where the vehicle has that surface (a missing surface is 0 in every term).
+  const double ds = surf_.stern_planes ? held.stern_planes_rad : 0.0;
+  const double db = surf_.bow_planes ? -held.fairwater_planes_rad : 0.0;
+  const double drs = surf_.stern_rudder ? -held.rudder_rad : 0.0;
+  const double drb = surf_.bow_rudder ? held.rudder_rad : 0.0;
+  // The combined-rudder terms X_ur_delta_rudder and X_uv_delta_rudder act through Brutzman's
+  // single rudder delta_r (> 0 turns to port) wherever the vehicle has a rudder. (Brutzman
+  // multiplies X_ur_delta_rudder by delta_rb + delta_rs, which is 0 with his split.)
+  const double dr = surf_.stern_rudder || surf_.bow_rudder ? -held.rudder_rad : 0.0;
   // Single shaft on the centreline: n_port = n_stbd = rpm.
   const double np = held.rpm, ns = held.rpm;
   const double s = p_.speed_per_rpm_mps;
@@ -310,8 +315,8 @@ Vec6 Model::forces_at(const Vec6& nu, const Mat3& rot, double depth_m,
   f[0] = l4_ * (c.X_pp * p * p + c.X_qq * q * q + c.X_rr * r * r + c.X_pr * p * r) +
          l3_ * (c.X_wq * w * q + c.X_vp * v * p + c.X_vr * v * r +
                 u * q * (c.X_uq_delta_bow * db + c.X_uq_delta_stern * ds) +
-                u * r * c.X_ur_delta_rudder * (drb + drs)) +
-         l2_ * (c.X_vv * v * v + c.X_ww * w * w + u * v * c.X_uv_delta_rudder * drs +
+                u * r * c.X_ur_delta_rudder * dr) +
+         l2_ * (c.X_vv * v * v + c.X_ww * w * w + u * v * c.X_uv_delta_rudder * dr +
                 u * w * (c.X_uw_delta_bow * db + c.X_uw_delta_stern * ds) +
                 uau * (c.X_uu_delta_b_delta_b * db * db + c.X_uu_delta_s_delta_s * ds * ds +
                        c.X_uu_delta_r_delta_r * (drb * drb + drs * drs)) +
@@ -335,7 +340,7 @@ Vec6 Model::forces_at(const Vec6& nu, const Mat3& rot, double depth_m,
          l3_ * (c.K_uv * u * v + c.K_vw * v * w - 0.5 * uau * c.K_uu_planes * (db + ds) +
                 c.K_uu * uau + c.K_uw * u * w);
   // Pitch.
-  f[4] = l5_ * (c.M_pp * p * p + c.M_pr * p * r + c.M_rr * r * std::fabs(r) + c.M_q * q +
+  f[4] = l5_ * (c.M_pp * p * p + c.M_pr * p * r + c.M_rr * r * r + c.M_q * q +
                 c.M_qq * q * std::fabs(q)) +
          l4_ * (c.M_uq * u * q + c.M_vp * v * p + c.M_vr * v * r) +
          l3_ * (c.M_uw * u * w + c.M_vv * v * v +
@@ -373,12 +378,12 @@ Vec6 Model::forces(const State& s) const noexcept {
   return forces_at(s.nu, rot, s.pos_ned_m.z(), s);
 }
 
-Model::Vec13 Model::derivative(const Vec13& x, const State& held) const noexcept {
+Model::VecX Model::derivative(const VecX& x, const State& held) const noexcept {
   Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
   q.normalize();
   const Mat3 rot = q.toRotationMatrix();
-  const Vec6 nu = x.tail<6>();
-  Vec13 dx;
+  const Vec6 nu = x.segment<6>(7);
+  VecX dx;
   dx.head<3>() = rot * nu.head<3>();
   // q_dot = 1/2 q (x) (0, omega)
   const Eigen::Quaterniond omega(0.0, nu[3], nu[4], nu[5]);
@@ -387,26 +392,46 @@ Model::Vec13 Model::derivative(const Vec13& x, const State& held) const noexcept
   dx[4] = 0.5 * qd.x();
   dx[5] = 0.5 * qd.y();
   dx[6] = 0.5 * qd.z();
-  dx.tail<6>() = m_inv_ * forces_at(nu, rot, x[2], held);
+  // Control surfaces: a first-order lag behind the servo command (held over the tick);
+  // without a lag the surface is held where the servo put it.
+  const Actuators& a = p_.actuators;
+  State fins = held;
+  fins.rudder_rad = x[13];
+  fins.stern_planes_rad = x[14];
+  fins.fairwater_planes_rad = x[15];
+  dx[13] = a.rudder_time_constant_s > 0 ? (held.rudder_servo_rad - x[13]) / a.rudder_time_constant_s : 0.0;
+  dx[14] = a.stern_planes_time_constant_s > 0
+               ? (held.stern_planes_servo_rad - x[14]) / a.stern_planes_time_constant_s
+               : 0.0;
+  dx[15] = a.fairwater_planes_time_constant_s > 0
+               ? (held.fairwater_planes_servo_rad - x[15]) / a.fairwater_planes_time_constant_s
+               : 0.0;
+  dx.segment<6>(7) = m_inv_ * forces_at(nu, rot, x[2], fins);
   return dx;
 }
 
 void Model::rk4_step(State& s, double h) const noexcept {
-  Vec13 x;
+  VecX x;
   x.head<3>() = s.pos_ned_m;
   x[3] = s.q_ned_body.w();
   x[4] = s.q_ned_body.x();
   x[5] = s.q_ned_body.y();
   x[6] = s.q_ned_body.z();
-  x.tail<6>() = s.nu;
-  const Vec13 k1 = derivative(x, s);
-  const Vec13 k2 = derivative(x + 0.5 * h * k1, s);
-  const Vec13 k3 = derivative(x + 0.5 * h * k2, s);
-  const Vec13 k4 = derivative(x + h * k3, s);
+  x.segment<6>(7) = s.nu;
+  x[13] = s.rudder_rad;
+  x[14] = s.stern_planes_rad;
+  x[15] = s.fairwater_planes_rad;
+  const VecX k1 = derivative(x, s);
+  const VecX k2 = derivative(x + 0.5 * h * k1, s);
+  const VecX k3 = derivative(x + 0.5 * h * k2, s);
+  const VecX k4 = derivative(x + h * k3, s);
   x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   s.pos_ned_m = x.head<3>();
   s.q_ned_body = Eigen::Quaterniond(x[3], x[4], x[5], x[6]).normalized();
-  s.nu = x.tail<6>();
+  s.nu = x.segment<6>(7);
+  s.rudder_rad = x[13];
+  s.stern_planes_rad = x[14];
+  s.fairwater_planes_rad = x[15];
 }
 
 int Model::substeps(double dt_s) const noexcept {
@@ -417,15 +442,24 @@ int Model::substeps(double dt_s) const noexcept {
 
 void Model::actuate(State& s, const Orders& o, double dt_s) const noexcept {
   const Actuators& a = p_.actuators;
-  auto move = [dt_s](double cur, double ord, double limit, double rate) {
+  // The servo command slews toward the clamped order; the surface is the servo command
+  // itself (no lag) or follows it with a first-order lag inside advance()'s sub-steps.
+  auto move = [dt_s](double& pos, double& servo, double ord, double limit, double rate, double tau) {
+    const double cur = tau > 0 ? servo : pos;
     const double target = std::isfinite(ord) ? std::clamp(ord, -limit, limit) : cur;
-    return std::clamp(slew(cur, target, rate * dt_s), -limit, limit);
+    servo = std::clamp(slew(cur, target, rate * dt_s), -limit, limit);
+    if (tau > 0) {
+      pos = std::clamp(pos, -limit, limit);
+    } else {
+      pos = servo;
+    }
   };
-  s.rudder_rad = move(s.rudder_rad, o.rudder_rad, a.rudder_limit_rad, a.rudder_rate_rps);
-  s.stern_planes_rad =
-      move(s.stern_planes_rad, o.stern_planes_rad, a.stern_planes_limit_rad, a.stern_planes_rate_rps);
-  s.fairwater_planes_rad = move(s.fairwater_planes_rad, o.fairwater_planes_rad,
-                                a.fairwater_planes_limit_rad, a.fairwater_planes_rate_rps);
+  move(s.rudder_rad, s.rudder_servo_rad, o.rudder_rad, a.rudder_limit_rad, a.rudder_rate_rps,
+       a.rudder_time_constant_s);
+  move(s.stern_planes_rad, s.stern_planes_servo_rad, o.stern_planes_rad, a.stern_planes_limit_rad,
+       a.stern_planes_rate_rps, a.stern_planes_time_constant_s);
+  move(s.fairwater_planes_rad, s.fairwater_planes_servo_rad, o.fairwater_planes_rad,
+       a.fairwater_planes_limit_rad, a.fairwater_planes_rate_rps, a.fairwater_planes_time_constant_s);
   const double ord = std::isfinite(o.rpm) ? std::clamp(o.rpm, -p_.max_rpm, p_.max_rpm) : s.rpm;
   if (a.shaft_time_constant_s > 0) {
     s.rpm += (ord - s.rpm) * (1.0 - std::exp(-dt_s / a.shaft_time_constant_s));

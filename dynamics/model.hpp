@@ -39,6 +39,11 @@ struct State {
   double rudder_rad = 0.0;
   double stern_planes_rad = 0.0;
   double fairwater_planes_rad = 0.0;
+  // Servo commands: the order slewed at the surface's rate. A surface with a time constant
+  // follows its servo command with a first-order lag; one without is at it.
+  double rudder_servo_rad = 0.0;
+  double stern_planes_servo_rad = 0.0;
+  double fairwater_planes_servo_rad = 0.0;
   double rpm = 0.0;
 };
 
@@ -73,6 +78,7 @@ class Model {
   explicit Model(const VehicleParams& p);
 
   [[nodiscard]] const VehicleParams& params() const noexcept { return p_; }
+  [[nodiscard]] const Surfaces& surfaces() const noexcept { return surf_; }
 
   // Mass properties for these tank levels; rebuilds M and M^-1 when they change.
   void set_tank_levels(double fwd, double aft) noexcept;
@@ -115,8 +121,9 @@ class Model {
   // nu_dot = M^-1 forces (a real matrix-vector product).
   [[nodiscard]] Vec6 accelerations(const State& s) const noexcept { return m_inv_ * forces(s); }
 
-  // One classical RK4 step of length h of position, attitude and body velocities, with
-  // actuators and tank levels held. Normalises the quaternion.
+  // One classical RK4 step of length h of position, attitude, body velocities and the
+  // lagged control surfaces (toward their servo commands), with servo commands, rpm and
+  // tank levels held. Normalises the quaternion.
   void rk4_step(State& s, double h_s) const noexcept;
 
   // A kernel tick: tanks (vents, blow), mass rebuild, then ceil(dt / max_step) RK4
@@ -124,20 +131,23 @@ class Model {
   // result the state is restored to its value before the tick, velocities are zeroed,
   // and kNonFinite is returned.
   [[nodiscard]] StepStatus advance(State& s, double dt_s) noexcept;
-  // Actuators slew toward their (clamped) orders; rpm follows a first-order lag.
+  // Servo commands slew toward their (clamped) orders (a surface without a time constant
+  // is moved with its servo); rpm follows a first-order lag.
   void actuate(State& s, const Orders& o, double dt_s) const noexcept;
   // Tank levels: vents flood, the blow empties (slower at depth). Returns true on change.
   bool update_tanks(State& s, const Orders& o, double dt_s) const noexcept;
   [[nodiscard]] int substeps(double dt_s) const noexcept;
 
  private:
-  using Vec13 = Eigen::Matrix<double, 13, 1>;
-  [[nodiscard]] Vec13 derivative(const Vec13& x, const State& held) const noexcept;
+  // Integrated state: position (3), quaternion (4), body velocities (6), surfaces (3).
+  using VecX = Eigen::Matrix<double, 16, 1>;
+  [[nodiscard]] VecX derivative(const VecX& x, const State& held) const noexcept;
   [[nodiscard]] Vec6 forces_at(const Vec6& nu, const Mat3& r, double depth_m,
                                const State& held) const noexcept;
   void rebuild_mass() noexcept;
 
   VehicleParams p_;
+  Surfaces surf_;
   // Derived scaling.
   double l2_ = 0, l3_ = 0, l4_ = 0, l5_ = 0;  // rho/2 L^n
   // Station tables.

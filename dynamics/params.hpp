@@ -57,6 +57,27 @@ struct Coefficients {
 };
 // NOLINTEND(readability-identifier-naming)
 
+// The control surfaces a vehicle has: a surface exists when its side force or moment
+// coefficient is nonzero (rudders: Y/N_uu_delta_rb, Y/N_uu_delta_rs; planes:
+// Z_uu_delta_b / M_uu_delta_bow for the bow (fairwater) planes, Z_uu_delta_s /
+// M_uu_delta_stern for the stern planes). Every control-surface term of the model acts
+// only through the surfaces the vehicle has; a term of a missing surface can never act
+// (check-config warns about it, config/vehicle_loader.hpp).
+struct Surfaces {
+  bool bow_rudder = false;
+  bool stern_rudder = false;
+  bool bow_planes = false;
+  bool stern_planes = false;
+};
+[[nodiscard]] constexpr Surfaces surfaces_of(const Coefficients& c) noexcept {
+  Surfaces s;
+  s.bow_rudder = c.Y_uu_delta_rb != 0.0 || c.N_uu_delta_rb != 0.0;
+  s.stern_rudder = c.Y_uu_delta_rs != 0.0 || c.N_uu_delta_rs != 0.0;
+  s.bow_planes = c.Z_uu_delta_b != 0.0 || c.M_uu_delta_bow != 0.0;
+  s.stern_planes = c.Z_uu_delta_s != 0.0 || c.M_uu_delta_stern != 0.0;
+  return s;
+}
+
 struct CoefficientInfo {
   std::string_view name;
   double Coefficients::*member;
@@ -108,6 +129,12 @@ struct Actuators {
   double fairwater_planes_limit_rad = 0.0;
   double fairwater_planes_rate_rps = 0.0;
   double shaft_time_constant_s = 0.0;  // first-order lag of shaft rpm to the ordered rpm
+  // First-order lag of each control surface behind its slew-limited servo command
+  // (0: none, the surface is where the servo puts it). Integrated inside the RK4
+  // sub-steps (dynamics/model.hpp), so a lag shorter than a tick is modelled as such.
+  double rudder_time_constant_s = 0.0;
+  double stern_planes_time_constant_s = 0.0;
+  double fairwater_planes_time_constant_s = 0.0;
   // Ordered rpm for each engine order telegraph position (kernel::Eot order).
   std::array<double, 9> eot_rpm{};
 };

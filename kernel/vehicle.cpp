@@ -132,6 +132,9 @@ void Vehicle::hash_state(StateHasher& h) const noexcept {
   h.f64(state_.rudder_rad);
   h.f64(state_.stern_planes_rad);
   h.f64(state_.fairwater_planes_rad);
+  h.f64(state_.rudder_servo_rad);
+  h.f64(state_.stern_planes_servo_rad);
+  h.f64(state_.fairwater_planes_servo_rad);
   h.f64(state_.rpm);
   h.f64(ordered_rpm_);
   h.f64(last_eot_);

@@ -249,3 +249,59 @@ TEST(UuvImport, ErrorsNameTheLine) {
   check_contains(d2.text(), "y.H:2: a: macro F takes 1 argument(s)");
   check_contains(d2.text(), "y.H:3: not a definition");
 }
+
+TEST_GROUP(VehicleSignRules){};
+
+// Each sign rule names the key and the rule (docs/vehicle-schema.md, the sign table).
+TEST(VehicleSignRules, ReversedRudderCoefficientIsRefusedNamingKeyAndRule) {
+  const std::string base = file_text("config/vehicles/suboff.toml");
+  std::string e = load_error(base, "N_uu_delta_rs = { value = 0.018", "N_uu_delta_rs = { value = -0.018");
+  check_contains(e, "appendix.N_uu_delta_rs: rule right rudder yaws the bow to starboard");
+  check_contains(e, "(it is -0.018");
+  e = load_error(base, "Y_uu_delta_rs = { value = 0.0059", "Y_uu_delta_rs = { value = -0.0059");
+  check_contains(e, "appendix.Y_uu_delta_rs: rule right rudder pushes the stern to port");
+  e = load_error(base, "M_uu_delta_stern = { value = -0.017", "M_uu_delta_stern = { value = 0.017");
+  check_contains(e, "appendix.M_uu_delta_stern: rule dive planes pitch the bow down");
+  e = load_error(base, "Y_v_dot = { value = -0.016186", "Y_v_dot = { value = 0.016186");
+  check_contains(e, "appendix.Y_v_dot: rule added-mass diagonals negative");
+  e = load_error(base, "C_d0 = { value = 0.00778", "C_d0 = { value = -0.00778");
+  check_contains(e, "appendix.C_d0: rule thrust forward");
+}
+
+TEST(VehicleSignRules, MassMatrixThatIsNotPositiveDefiniteIsRefused) {
+  const std::string base = file_text("config/vehicles/suboff.toml");
+  std::string text = base;
+  for (auto [from, to] : {std::pair<std::string, std::string>{"Y_r_dot = { value = -0.000398", "Y_r_dot = { value = -0.05"},
+                          {"N_v_dot = { value = -0.000396", "N_v_dot = { value = -0.05"}}) {
+    const size_t at = text.find(from);
+    CHECK(at != std::string::npos);
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  config::Diagnostics diag;
+  CHECK(!config::load_vehicle(text, "v.toml", diag).has_value());
+  check_contains(diag.text(), "appendix: rule mass matrix positive definite");
+}
+
+// A control-surface coefficient of a surface the vehicle lacks can never act: a warning
+// naming the key (the file still loads).
+TEST(VehicleSignRules, CoefficientThatCanNeverActIsWarnedNamingTheKey) {
+  std::string text = file_text("config/vehicles/suboff.toml");
+  const std::string from = "X_uu_delta_b_delta_b = { value = 0.0,";
+  const size_t at = text.find(from);
+  CHECK(at != std::string::npos);
+  if (at != std::string::npos) text.replace(at, from.size(), "X_uu_delta_b_delta_b = { value = -0.004,");
+  config::Diagnostics diag;
+  CHECK(config::load_vehicle(text, "v.toml", diag).has_value());
+  CHECK_EQUAL(1u, diag.warnings().size());
+  if (!diag.warnings().empty()) {
+    check_contains(diag.warnings()[0], "appendix.X_uu_delta_b_delta_b: warning: is -0.004 but can never act");
+    check_contains(diag.warnings()[0], "no bow (fairwater) planes");
+  }
+  // The shipped vehicles have none.
+  for (const char* path : {"config/vehicles/ssn.toml", "config/vehicles/ssn-appendix-b.toml",
+                           "config/vehicles/suboff.toml"}) {
+    config::Diagnostics d;
+    CHECK(config::load_vehicle(file_text(path), path, d).has_value());
+    CHECK_EQUAL(0u, d.warnings().size());
+  }
+}

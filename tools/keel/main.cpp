@@ -594,6 +594,7 @@ int cmd_check_config(const std::vector<std::string>& paths) {
       continue;
     }
     (void)keel::app::check_file(p, *text, files, diag);
+    for (const auto& w : diag.warnings()) std::cerr << w << '\n';
     if (!diag.ok()) {
       std::cerr << diag.text() << '\n';
       rc = code(ExitCode::kBadConfiguration);

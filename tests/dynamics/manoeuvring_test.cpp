@@ -1,0 +1,252 @@
+// Manoeuvring fidelity (issue 14): symmetry of the hull terms, control surfaces acting
+// only where the vehicle has them, the sign rules of the loader, actuator lags.
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tests/dynamics/sim.hpp"
+
+// CppUTest last: its leak-detection macros redefine new.
+#include <CppUTest/TestHarness.h>
+
+using namespace keel;
+using namespace keel::test;
+
+namespace {
+
+const char* const kShipped[] = {"config/vehicles/ssn.toml", "config/vehicles/ssn-appendix-b.toml",
+                                "config/vehicles/suboff.toml"};
+
+bool symmetric(const dynamics::VehicleParams& p) {
+  const auto& c = p.c;
+  // Port-starboard symmetric: no lateral offsets, no lateral products of inertia, no term
+  // of the wrong parity in v, p, r (those a mirror-symmetric hull cannot have).
+  return p.r_g_m[1] == 0 && p.r_b_m[1] == 0 && p.ixy == 0 && p.iyz == 0 &&
+         p.y_port_propeller_m == -p.y_stbd_propeller_m && c.Y_uq == 0 && c.Y_uu == 0 &&
+         c.Y_uw == 0 && c.Z_up == 0 && c.K_uq == 0 && c.K_uu == 0 && c.K_uw == 0 &&
+         c.K_uu_planes == 0 && c.N_uq == 0 && c.N_uu == 0 && c.N_uw == 0 && c.Y_w_dot == 0 &&
+         c.Y_q_dot == 0 && c.Y_u_dot == 0 && c.K_u_dot == 0 && c.K_w_dot == 0 && c.K_q_dot == 0 &&
+         c.N_u_dot == 0 && c.N_w_dot == 0 && c.N_q_dot == 0 && c.X_v_dot == 0 && c.X_p_dot == 0 &&
+         c.X_r_dot == 0 && c.Z_v_dot == 0 && c.Z_p_dot == 0 && c.Z_r_dot == 0 && c.M_v_dot == 0 &&
+         c.M_p_dot == 0 && c.M_r_dot == 0;
+}
+
+// A busy order sequence over 10 minutes: hard rudder both ways, planes, speed changes.
+void orders_at(double t, const dynamics::VehicleParams& p, dynamics::Orders& o) {
+  const double rpm = p.max_rpm;
+  o.rpm = t < 200 ? 0.75 * rpm : (t < 400 ? 0.4 * rpm : rpm);
+  o.rudder_rad = t < 90 ? 20 * kDeg : (t < 250 ? -30 * kDeg : (t < 420 ? 10 * kDeg : -5 * kDeg));
+  o.stern_planes_rad = t < 120 ? 4 * kDeg : (t < 300 ? -6 * kDeg : 2 * kDeg);
+  o.fairwater_planes_rad = t < 60 ? -3 * kDeg : (t < 500 ? 5 * kDeg : 0.0);
+}
+
+struct Worst {
+  double diff = 0;
+  const char* field = "";
+  double t = 0;
+  long inexact = 0;  // samples where a mirrored value was not bit-identical
+};
+
+void compare(Worst& w, const char* field, double expect, double got, double t) {
+  const double d = std::fabs(expect - got);
+  if (std::memcmp(&expect, &got, sizeof expect) != 0 && !(expect == 0 && got == 0)) ++w.inexact;
+  if (d > w.diff) {
+    w.diff = d;
+    w.field = field;
+    w.t = t;
+  }
+}
+
+}  // namespace
+
+TEST_GROUP(ManoeuvringSymmetry){};
+
+// Mirrored orders (rudder negated) must give the mirrored trajectory: y, v, p, r, roll and
+// heading negated, everything else equal. A term odd in r in pitch or heave (Brutzman's
+// M_rr r|r|) breaks this.
+TEST(ManoeuvringSymmetry, MirroredOrdersGiveMirroredTrajectoriesForTenMinutes) {
+  // The shipped vehicles, and SUBOFF with every hull term a symmetric hull may have set
+  // (M_rr and Z_rr among them: the shipped sets have them 0).
+  std::vector<std::pair<std::string, dynamics::VehicleParams>> cases;
+  for (const char* path : kShipped) cases.emplace_back(path, vehicle(path));
+  auto full = vehicle("config/vehicles/suboff.toml");
+  auto& c = full.c;
+  c.M_rr = 0.004;
+  c.Z_rr = 0.003;
+  c.X_vr = 0.02;
+  c.X_vv = -0.03;
+  c.X_rr = -0.002;
+  c.Z_vv = -0.01;
+  c.M_vv = 0.005;
+  c.M_vr = 0.002;
+  c.Z_vr = 0.003;
+  c.X_ur_delta_rudder = 0.004;
+  c.X_uv_delta_rudder = 0.003;
+  cases.emplace_back("suboff.toml with M_rr, Z_rr, X_vr ... set", full);
+  for (const auto& [name, p] : cases) {
+    const char* path = name.c_str();
+    CHECK_TEXT(symmetric(p), path);
+    Sim a(p), b(p);
+    for (Sim* s : {&a, &b}) {
+      s->state.pos_ned_m = {0, 0, 120};
+      s->state.nu[0] = 0.75 * p.max_rpm * p.speed_per_rpm_mps;
+      s->state.rpm = 0.75 * p.max_rpm;
+    }
+    Worst w;
+    double max_east = 0;
+    const double dt = 0.1;
+    for (int i = 0; i < 6000; ++i) {
+      orders_at(a.t_s, p, a.orders);
+      orders_at(b.t_s, p, b.orders);
+      b.orders.rudder_rad = -b.orders.rudder_rad;
+      a.tick(dt);
+      b.tick(dt);
+      const auto& x = a.state;
+      const auto& y = b.state;
+      compare(w, "north", x.pos_ned_m.x(), y.pos_ned_m.x(), a.t_s);
+      compare(w, "east", -x.pos_ned_m.y(), y.pos_ned_m.y(), a.t_s);
+      compare(w, "depth", x.pos_ned_m.z(), y.pos_ned_m.z(), a.t_s);
+      compare(w, "q.w", x.q_ned_body.w(), y.q_ned_body.w(), a.t_s);
+      compare(w, "q.x (roll)", -x.q_ned_body.x(), y.q_ned_body.x(), a.t_s);
+      compare(w, "q.y (pitch)", x.q_ned_body.y(), y.q_ned_body.y(), a.t_s);
+      compare(w, "q.z (heading)", -x.q_ned_body.z(), y.q_ned_body.z(), a.t_s);
+      const char* nu[] = {"u", "v", "w", "p", "q", "r"};
+      const double sign[] = {1, -1, 1, -1, 1, -1};
+      for (int k = 0; k < 6; ++k) compare(w, nu[k], sign[k] * x.nu[k], y.nu[k], a.t_s);
+      compare(w, "rudder", -x.rudder_rad, y.rudder_rad, a.t_s);
+      max_east = std::max(max_east, std::fabs(x.pos_ned_m.y()));
+    }
+    CHECK_EQUAL(0, a.faults + b.faults);
+    // The turns really happened (the test cannot pass on a boat that did not move).
+    CHECK(max_east > 2.0 * p.length_m);
+    std::printf("\n  %-40s worst mirror difference %.3g (%s at %.1f s), %ld inexact samples",
+                path, w.diff, w.field, w.t, w.inexact);
+    if (w.diff > 1e-9) std::printf("  <- over 1e-9\n");
+    CHECK(w.diff <= 1e-9);
+  }
+}
+
+// A boat turning at the same rate to port and to starboard pitches and sinks the same:
+// with M_rr set (the term must be even in r), a port and a starboard turn agree.
+TEST(ManoeuvringSymmetry, PitchMomentOfYawRateIsEvenInR) {
+  auto p = vehicle("config/vehicles/suboff.toml");
+  p.c.M_rr = 0.01;
+  p.c.Z_rr = 0.01;
+  dynamics::Model m(p);
+  dynamics::State s;
+  s.pos_ned_m = {0, 0, 50};
+  s.nu << 2.0, 0, 0, 0, 0, 0.1;
+  const auto fs = m.forces(s);
+  s.nu[5] = -0.1;
+  const auto fp = m.forces(s);
+  DOUBLES_EQUAL(fs[2], fp[2], 0.0);
+  DOUBLES_EQUAL(fs[4], fp[4], 0.0);
+  DOUBLES_EQUAL(fs[5], -fp[5], 0.0);
+  // ... and the term is there: r^2 contributes rho/2 L^5 M_rr r^2.
+  auto q = p;
+  q.c.M_rr = 0.0;
+  dynamics::Model m0(q);
+  const double l5 = 0.5 * p.rho_kgpm3 * std::pow(p.length_m, 5);
+  DOUBLES_EQUAL(l5 * 0.01 * 0.01, fp[4] - m0.forces(s)[4], 1e-9 * std::fabs(fp[4]) + 1e-9);
+}
+
+TEST_GROUP(ManoeuvringSurfaces){};
+
+// Surfaces are those whose force or moment coefficients are set.
+TEST(ManoeuvringSurfaces, ShippedVehiclesHaveTheirSurfaces) {
+  const auto ssn = dynamics::surfaces_of(vehicle("config/vehicles/ssn.toml").c);
+  CHECK(!ssn.bow_rudder && ssn.stern_rudder && ssn.bow_planes && ssn.stern_planes);
+  const auto sub = dynamics::surfaces_of(vehicle("config/vehicles/suboff.toml").c);
+  CHECK(!sub.bow_rudder && sub.stern_rudder && !sub.bow_planes && sub.stern_planes);
+}
+
+// A vehicle with no bow rudder has none: a bow-rudder coefficient set on it changes
+// nothing, and the rudder drag counts the one rudder it has.
+TEST(ManoeuvringSurfaces, RudderTermsActOnlyThroughTheRuddersTheVehicleHas) {
+  auto p = vehicle("config/vehicles/suboff.toml");
+  dynamics::State s;
+  s.pos_ned_m = {0, 0, 50};
+  s.nu << 2.0, -0.1, 0, 0, 0, 0.05;
+  s.rudder_rad = 0.3;
+  const auto base = dynamics::Model(p).forces(s);
+  // Rudder drag: one stern rudder, X = rho/2 L^2 u|u| X_uu_delta_r_delta_r delta^2.
+  auto q = p;
+  q.c.X_uu_delta_r_delta_r = 0.0;
+  const double l2 = 0.5 * p.rho_kgpm3 * p.length_m * p.length_m;
+  DOUBLES_EQUAL(l2 * 4.0 * p.c.X_uu_delta_r_delta_r * 0.09, base[0] - dynamics::Model(q).forces(s)[0],
+                1e-9 * std::fabs(base[0]) + 1e-9);
+  // X_ur_delta_rudder acts (through the stern rudder, Brutzman's delta_r = -rudder).
+  q = p;
+  q.c.X_ur_delta_rudder = 0.01;
+  const double l3 = l2 * p.length_m;
+  DOUBLES_EQUAL(l3 * 2.0 * 0.05 * 0.01 * -0.3, dynamics::Model(q).forces(s)[0] - base[0],
+                1e-9 * std::fabs(base[0]) + 1e-9);
+}
+
+TEST(ManoeuvringSurfaces, RightRudderYawsTheBowToStarboardOnEveryShippedVehicle) {
+  for (const char* path : kShipped) {
+    Sim sim(vehicle(path));
+    sim.state.pos_ned_m = {0, 0, 100};
+    sim.state.nu[0] = 3.0;
+    sim.state.rpm = 3.0 / sim.model.params().speed_per_rpm_mps;
+    sim.orders.rpm = sim.state.rpm;
+    sim.orders.rudder_rad = 15 * kDeg;
+    sim.run(30, 10);
+    CHECK_TEXT(sim.state.nu[5] > 0, path);
+  }
+}
+
+TEST_GROUP(ManoeuvringActuators){};
+
+// A 0.1 s fin lag at 20 Hz: the surface follows a step of its servo command as
+// 1 - exp(-t / tau) inside the tick (RK4 over the sub-steps), not a tick late.
+TEST(ManoeuvringActuators, FirstOrderFinLagIsIntegratedInsideTheTick) {
+  auto p = vehicle("config/vehicles/suboff.toml");
+  p.actuators.rudder_rate_rps = 1000.0;  // the servo steps: the lag alone shapes the response
+  p.actuators.rudder_time_constant_s = 0.1;
+  Sim sim(p);
+  sim.state.pos_ned_m = {0, 0, 50};
+  sim.orders.rudder_rad = 10 * kDeg;
+  const double dt = 0.05;
+  double worst = 0;
+  for (int i = 1; i <= 10; ++i) {
+    sim.tick(dt);
+    const double expect = 10 * kDeg * (1.0 - std::exp(-i * dt / 0.1));
+    worst = std::max(worst, std::fabs(sim.state.rudder_rad - expect));
+    if (i == 1) {
+      // After one tick (half a time constant) the rudder is at 39 %, not 0 % or 100 %.
+      DOUBLES_EQUAL(10 * kDeg * (1.0 - std::exp(-0.5)), sim.state.rudder_rad, 1e-3 * kDeg);
+    }
+  }
+  std::printf("\n  fin lag: worst difference from 1 - exp(-t/tau) %.3g deg", worst / kDeg);
+  CHECK(worst < 1e-3 * kDeg);  // RK4 at h / tau = 0.25: ~1e-5 of the step
+  DOUBLES_EQUAL(10 * kDeg, sim.state.rudder_servo_rad, 1e-12);
+}
+
+// Without a time constant the surface is where the slew-limited servo puts it (as before).
+TEST(ManoeuvringActuators, NoLagMovesTheSurfaceWithItsServo) {
+  auto p = vehicle("config/vehicles/ssn.toml");
+  Sim sim(p);
+  sim.state.pos_ned_m = {0, 0, 50};
+  sim.orders.rudder_rad = 10 * kDeg;
+  sim.tick(0.1);
+  DOUBLES_EQUAL(p.actuators.rudder_rate_rps * 0.1, sim.state.rudder_rad, 1e-12);
+  DOUBLES_EQUAL(sim.state.rudder_servo_rad, sim.state.rudder_rad, 0.0);
+}
+
+// With a lag and a slew limit the surface trails the ramp by tau once settled.
+TEST(ManoeuvringActuators, LaggedSurfaceTrailsASlewRampByItsTimeConstant) {
+  auto p = vehicle("config/vehicles/ssn.toml");
+  p.actuators.stern_planes_time_constant_s = 0.5;
+  Sim sim(p);
+  sim.state.pos_ned_m = {0, 0, 50};
+  sim.orders.stern_planes_rad = 20 * kDeg;
+  sim.run(3.0, 20);  // ramp at 4 deg/s for 3 s: servo at 12 deg
+  const double rate = p.actuators.stern_planes_rate_rps;
+  // Ramp response of a first-order lag: x = rate (t - tau (1 - exp(-t/tau))), servo
+  // advanced each tick before the sub-steps (a zero-order hold of the ramp).
+  DOUBLES_EQUAL(rate * 3.0, sim.state.stern_planes_servo_rad, 1e-9);
+  const double lagged = sim.state.stern_planes_servo_rad - sim.state.stern_planes_rad;
+  DOUBLES_EQUAL(rate * 0.5, lagged, rate * 0.05);
+}
