@@ -1,6 +1,7 @@
 // Manoeuvring fidelity (issue 14): symmetry of the hull terms, control surfaces acting
 // only where the vehicle has them, the sign rules of the loader, actuator lags.
-#include <cstring>
+#include <bit>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -50,7 +51,7 @@ struct Worst {
 
 void compare(Worst& w, const char* field, double expect, double got, double t) {
   const double d = std::fabs(expect - got);
-  if (std::memcmp(&expect, &got, sizeof expect) != 0 && !(expect == 0 && got == 0)) ++w.inexact;
+  if (std::bit_cast<uint64_t>(expect) != std::bit_cast<uint64_t>(got) && !(expect == 0 && got == 0)) ++w.inexact;
   if (d > w.diff) {
     w.diff = d;
     w.field = field;
