@@ -9,7 +9,6 @@ namespace keel::hal {
 namespace {
 
 constexpr char kHex[] = "0123456789ABCDEF";
-constexpr uint32_t kEff = 0x80000000U;
 constexpr uint32_t kRtr = 0x40000000U;
 constexpr uint32_t kErr = 0x20000000U;
 

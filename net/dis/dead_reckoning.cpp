@@ -55,11 +55,16 @@ DrState dr_state_from(const EntityState& es) noexcept {
   DrState s;
   s.algorithm = es.dr.algorithm;
   s.p0_ecef_m = {es.location_m.x, es.location_m.y, es.location_m.z};
-  s.v0_mps = {es.velocity_mps.x, es.velocity_mps.y, es.velocity_mps.z};
-  s.a0_mps2 = {es.dr.accel_mps2.x, es.dr.accel_mps2.y, es.dr.accel_mps2.z};
-  s.w_body_rps = {es.dr.ang_vel_rps.x, es.dr.ang_vel_rps.y, es.dr.ang_vel_rps.z};
-  s.r0_ecef_from_body =
-      dynamics::r_ned_from_body({es.orientation.phi, es.orientation.theta, es.orientation.psi});
+  s.v0_mps = {static_cast<double>(es.velocity_mps.x), static_cast<double>(es.velocity_mps.y),
+              static_cast<double>(es.velocity_mps.z)};
+  s.a0_mps2 = {static_cast<double>(es.dr.accel_mps2.x), static_cast<double>(es.dr.accel_mps2.y),
+               static_cast<double>(es.dr.accel_mps2.z)};
+  s.w_body_rps = {static_cast<double>(es.dr.ang_vel_rps.x),
+                  static_cast<double>(es.dr.ang_vel_rps.y),
+                  static_cast<double>(es.dr.ang_vel_rps.z)};
+  s.r0_ecef_from_body = dynamics::r_ned_from_body({static_cast<double>(es.orientation.phi),
+                                                   static_cast<double>(es.orientation.theta),
+                                                   static_cast<double>(es.orientation.psi)});
   return s;
 }
 

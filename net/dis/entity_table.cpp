@@ -153,9 +153,9 @@ Status EntityTable::update(const EntityState& es, int64_t t_ns) noexcept {
   h.f64(e->dr.w_body_rps.x());
   h.f64(e->dr.w_body_rps.y());
   h.f64(e->dr.w_body_rps.z());
-  h.f64(es.orientation.psi);
-  h.f64(es.orientation.theta);
-  h.f64(es.orientation.phi);
+  h.f64(static_cast<double>(es.orientation.psi));
+  h.f64(static_cast<double>(es.orientation.theta));
+  h.f64(static_cast<double>(es.orientation.phi));
   h.u64(es.appearance);
   digest_ = h.digest();
   return Status::kOk;

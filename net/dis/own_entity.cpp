@@ -84,8 +84,10 @@ SendReason OwnEntity::update(const kernel::OwnShip& own, bool frozen, int64_t ti
   dead_reckon(dr_, t, p_dr, r_dr);
   pos_err_m_ = (p_dr - pos).norm();
   // Compare with the attitude as it will be sent (float angles), like a receiver would.
-  ori_err_rad_ = rotation_angle(r_dr, dynamics::r_ned_from_body({out.orientation.phi, out.orientation.theta,
-                                                                 out.orientation.psi}));
+  ori_err_rad_ =
+      rotation_angle(r_dr, dynamics::r_ned_from_body({static_cast<double>(out.orientation.phi),
+                                                      static_cast<double>(out.orientation.theta),
+                                                      static_cast<double>(out.orientation.psi)}));
   if (app != appearance_sent_) return SendReason::kAppearance;
   if (pos_err_m_ > cfg_.position_threshold_m) return SendReason::kPosition;
   if (ori_err_rad_ > cfg_.orientation_threshold_rad) return SendReason::kOrientation;

@@ -7,13 +7,18 @@ set -uo pipefail
 . "$(dirname "$0")/../lib/tap.sh"
 bin=${KEEL_BIN:?}
 root=${KEEL_ROOT:?}
+exes=()
+for exe in "$bin"/*; do [[ -f $exe && -x $exe ]] && exes+=("$exe"); done
+fuzz=0
+[[ -x $bin/dis-fuzz ]] && fuzz=1
+# Six checks per executable (four for dis-fuzz), two over all, three per tools/ script.
+plan $((6 * ${#exes[@]} - 2 * fuzz + 2 + 3 * 2))
 tmp=$(mktemp -d /tmp/keel-cli-conv.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+at_exit 'rm -rf "$tmp"'
 rev=$(git -C "$root" describe --always 2>/dev/null || echo unknown)
 n=0
 revs=()
-for exe in "$bin"/*; do
-  [[ -f $exe && -x $exe ]] || continue
+for exe in "${exes[@]}"; do
   name=$(basename "$exe")
   n=$((n + 1))
   timeout 20 "$exe" --help >"$tmp/help" 2>&1

@@ -20,9 +20,9 @@ if [[ -z ${KEEL_FULLDISK_NS:-} ]]; then
       exec $u bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$@"
     fi
   done
-  echo "ok - # SKIP no user+mount namespace here (unshare -rmn): cannot mount a small tmpfs"
-  exit 0
+  skip_all "no user+mount namespace here (unshare -rmn): cannot mount a small tmpfs"
 fi
+plan 9
 echo "# in a private network and mount namespace"
 T=$(mktemp -d /tmp/keel-full-disk.XXXXXX)
 pids=()
@@ -33,9 +33,9 @@ cleanup() {
   umount "$T/disk" 2>/dev/null
   rm -rf "$T"
 }
-trap cleanup EXIT
+at_exit cleanup
 mkdir "$T/disk"
-mount -t tmpfs -o size=4m none "$T/disk" || { not_ok "mount a 4 MiB tmpfs"; exit 1; }
+mount -t tmpfs -o size=4m none "$T/disk" || bail "mount a 4 MiB tmpfs"
 cat >"$T/keel.toml" <<'CONF'
 [kernel]
 rate_hz = 50
@@ -77,7 +77,7 @@ rc=$?
 check "the run ends with exit 4 (I/O failed while running) (rc $rc)" test $rc -eq 4
 for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
 pids=()
-$py - "$T" <<'PY'
+tap_run $py - "$T" <<'PY'
 import json, sys
 T = sys.argv[1]
 def ok(c, what):
@@ -108,4 +108,3 @@ rm -f "$T/disk/fill"
 rc=$?
 got=$($py -c "import json,sys; d=json.loads(open(sys.argv[1]).read().strip().splitlines()[-1]); print(d['replay_partial'], d['replay_diverged'])" "$T/replay.json" 2>/dev/null)
 check "the log written up to the full disk replays, partial, not diverged (rc $rc: $got)" test $rc -eq 0 -a "$got" = "True False"
-exit $((fails > 0))

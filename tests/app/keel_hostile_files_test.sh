@@ -14,8 +14,9 @@ keel=${KEEL_BIN:?}/keel
 root=${KEEL_ROOT:?}
 py=/usr/bin/python3
 tmp=$(mktemp -d /tmp/keel-hostile-files.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+plan 27  # 13 refusals, 14 log checks
+at_exit 'rm -rf "$tmp"'
 T() { timeout -s KILL 30 "$@"; }
 lastjson() { $py -c "import json,sys; d=json.loads(open(sys.argv[1]).read().strip().splitlines()[-1]); print($2)" "$1"; }
 

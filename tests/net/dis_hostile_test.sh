@@ -12,6 +12,7 @@
 # tshark judges the hostile datagrams (they are what this script says they are).
 source "$(dirname "$0")/dds_lib.sh"
 dds_enter_netns "$@"
+plan 18  # 3 exits, 15 judged from the outputs
 T=$(dds_tmp)
 here=$(cd "$(dirname "$0")" && pwd)
 py=/usr/bin/python3
@@ -63,7 +64,7 @@ wait "$kl"
 rc=$?
 check "keel-listen --topic remote_entities exits 0 (rc=$rc)" test "$rc" -eq 0
 
-$py - "$T" "$here" <<'PY'
+tap_run $py - "$T" "$here" <<'PY'
 import json, sys
 sys.path.insert(0, sys.argv[2])
 import dis_oracle as o

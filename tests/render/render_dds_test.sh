@@ -8,6 +8,7 @@
 #    undersea chase view darkens with it
 source "$(dirname "$0")/../net/dds_lib.sh"
 dds_enter_netns "$@"
+plan 15  # 4 runs, 9 on the turn, 2 on the dive
 T=$(dds_tmp)
 R="$KEEL_BIN/keel-render"
 export LIBGL_ALWAYS_SOFTWARE=1
@@ -61,7 +62,7 @@ dds_start "$KEEL_BIN/keel" run --config "$T/dive.toml" --dds --no-realtime --qui
 "$R" --config "$T/dive.toml" --view chase --at 2,10,20 --screenshot "$T/dive.png" --timeout 60 >"$T/dive.jsonl" 2>"$T/r3.err"
 check "chase renderer through the dive: three screenshots $(head -c 200 "$T/r3.err")" test "$(wc -l <"$T/dive.jsonl")" -eq 3
 
-/usr/bin/python3 - "$T" <<'PY'
+tap_run /usr/bin/python3 - "$T" <<'PY'
 import json, math, sys
 import numpy as np
 from PIL import Image
@@ -97,5 +98,3 @@ if len(dive) == 3:
 else:
     tap(False, "dive screenshots missing")
 PY
-[[ $? -eq 0 ]] || nok "checks ran"
-exit $((fails > 0))

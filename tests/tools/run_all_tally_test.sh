@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The tally of tools/test/run_all.sh is honest (issue 15, item 20): it runs a tree of small
 # scripts, each with one defect, and checks what it counts. On the old tally a skip was a
-# pass, a check that never printed vanished, and a script without a plan passed.
+# pass, a check that never printed vanished, and a script without a plan passed (now a failure).
 set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 . "$root/tests/lib/tap.sh"
@@ -26,12 +26,12 @@ logs=$(sed -nE "s/.*\(logs in (\/tmp\/keel-test\.[A-Za-z0-9]+)\)$/\1/p" <<<"$out
 [[ -n $logs ]] && at_exit "rm -rf $logs"
 line() { grep -E "^x/$1_test.sh " <<<"$out"; }
 echo "$out" | sed 's/^/# /'
-# a 2 + b 1 + c 2 + d 1 + e 1 + g 1 = 8 passed; b 1 + f 1 skipped; c 1 + e 1 + g 1 + h 2 failed
-check "the last line counts skips apart: '$last'" test "$last" = "8 passed, 5 failed, 2 skipped"
+# a 2 + b 1 + c 2 + d 1 + e 1 + g 1 = 8 passed; b 1 + f 1 skipped; c 1 + d 1 + e 1 + g 1 + h 2 failed
+check "the last line counts skips apart: '$last'" test "$last" = "8 passed, 6 failed, 2 skipped"
 check "run_all.sh exits non-zero when a check failed" test "$rc" -ne 0
 check "a skip is not a pass" grep -q ' 1 ok, 0 not ok, 1 skipped' <<<"$(line b_skip)"
 check "a planned check that never printed is a failure" grep -q '1 of 3 planned checks never ran' <<<"$(line c_short)"
-check "a script without a plan is named (transitional: not yet a failure)" grep -q 'NO PLAN' <<<"$(line d_noplan)"
+check "a script without a plan is one failure, named" grep -q ' 1 ok, 1 not ok, 0 skipped.*NO PLAN' <<<"$(line d_noplan)"
 check "a whole-script skip is one skip" grep -q ' 0 ok, 0 not ok, 1 skipped' <<<"$(line f_skipall)"
 check "TAP lines printed by a python block are counted (tap_run)" grep -q ' 1 ok, 1 not ok' <<<"$(line g_python)"
 check "a missing prerequisite fails every check it stopped" grep -q ' 0 ok, 2 not ok' <<<"$(line h_bail)"

@@ -5,7 +5,7 @@
 #    (IGNORE_TEST counts as skipped).
 #  - Integration scripts tests/*/*_test.sh (tests/lib/tap.sh): a plan line "1..N" first, then
 #    TAP lines "ok - what" / "not ok - what"; "ok - ... # SKIP why" is a skip. A planned
-#    check that never printed is a failure, a script without a plan is named (transitional), a
+#    check that never printed is a failure, a script without a plan is one failure, a
 #    script with more checks than planned is one failure, "1..0 # SKIP why" skips the
 #    whole script, and a script that exits non-zero without another failure counts as one.
 # KEEL_TEST_UNIT_ONLY=1 skips the scripts. KEEL_TEST_FILTER=regex selects runners/scripts by name.
@@ -67,8 +67,8 @@ if [[ -z ${KEEL_TEST_UNIT_ONLY:-} ]]; then
     planned=$(sed -nE 's/^1\.\.([0-9]+).*/\1/p' <<<"$planline")
     note=
     if [[ -z $planline ]]; then
-      # Transitional: scripts landed the same day as plans are listed, not failed (yet).
-      note="NO PLAN: add 'plan N' (tests/lib/tap.sh)"; unplanned+=("$name")
+      # Without a plan a check that never printed goes unseen: one failure.
+      note="NO PLAN: add 'plan N' (tests/lib/tap.sh)"; unplanned+=("$name"); nok=$((nok + 1))
     elif [[ $planline =~ ^1\.\.0\ *#\ *SKIP ]] && ((ok + nok == 0)); then
       skip=1; note="skipped: ${planline#*SKIP}"
     elif ((ok + nok < planned)); then
