@@ -65,6 +65,8 @@ struct Watcher::Impl {
         if (!info[k].valid_data) continue;
         last_master.valid = true;
         last_master.t_sample_ns = s[k].t_sample_ns;
+        static_assert(sizeof s[k].controls / sizeof s[k].controls[0] == kernel::kFieldCount,
+                      "master_state.idl controls[] must hold every kernel::Field");
         for (size_t j = 0; j < last_master.controls.size(); ++j) last_master.controls[j] = s[k].controls[j];
         ++counts.master;
       }

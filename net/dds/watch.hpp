@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "kernel/control_fields.hpp"
+
 namespace keel::net::dds {
 
 struct WatchVehicle {
@@ -39,7 +41,7 @@ struct WatchEntity {
 struct WatchMaster {
   bool valid = false;
   int64_t t_sample_ns = 0;
-  std::array<double, 25> controls{};  // kernel::Field order (MasterState_ controls[])
+  std::array<double, kernel::kFieldCount> controls{};  // kernel::Field order (MasterState_ controls[])
 };
 
 struct WatchCounts {

@@ -98,7 +98,7 @@ ok(bad and bad[-1]['log_dropped_records'] > bad[0]['log_dropped_records'] and
    any(not h.get('log_write_failed') for h in health),
    'health: log_write_failed raised during the run (%d of %d samples), drops growing %s -> %s' %
    (len(bad), len(health), bad and bad[0]['log_dropped_records'], bad and bad[-1]['log_dropped_records']))
-ms = [json.loads(l) for l in open(T + '/master.jsonl') if l.strip()]
+ms = [m for m in (json.loads(l) for l in open(T + '/master.jsonl') if l.strip()) if 'alarms' in m]  # samples, not disposals
 ok(any(m['alarms'] & 32 for m in ms) and any(not m['alarms'] & 32 for m in ms),
    'master state: ALARM_LOG_WRITE_FAILED (32) set once the disk filled (%d of %d samples)' %
    (sum(1 for m in ms if m['alarms'] & 32), len(ms)))

@@ -8,7 +8,7 @@
 #    undersea chase view darkens with it
 source "$(dirname "$0")/../net/dds_lib.sh"
 dds_enter_netns "$@"
-plan 15  # 4 runs, 9 on the turn, 2 on the dive
+plan 17  # 5 runs, 10 on the turn, 2 on the dive
 T=$(dds_tmp)
 R="$KEEL_BIN/keel-render"
 export LIBGL_ALWAYS_SOFTWARE=1
@@ -34,12 +34,21 @@ duration_s = 60.0
 speed_mps = 3
 turn_rate_dps = 6
 EOF2
-dds_start "$KEEL_BIN/keel" run --config "$T/turn.toml" --dds --no-realtime --quiet --duration 20 >"$T/turn.json" 2>"$T/turn.err"
+"$KEEL_BIN/keel" keygen "$T/keys.toml" --station 2:ood-panel >/dev/null
+dds_start "$KEEL_BIN/keel" run --config "$T/turn.toml" --crew-keys "$T/keys.toml" --dds --no-realtime --quiet \
+  --duration 20 >"$T/turn.json" 2>"$T/turn.err"
 kp=$DDS_PID
 "$R" --config "$T/turn.toml" --view periscope --at 2,6,10 --screenshot "$T/turn.png" --timeout 60 >"$T/turn.jsonl" 2>"$T/r1.err" &
 r1=$!
 "$R" --config "$T/turn.toml" --view plan --plan-range 200 --at 2,6,10 --screenshot "$T/plan.png" --timeout 60 >"$T/plan.jsonl" 2>"$T/r2.err" &
 r2=$!
+# After the first periscope frame (t = 2 s, low power) the OOD orders high power over DDS;
+# the renderer takes the zoom from the master state (its field narrows from 32 to 8 deg).
+for _ in $(seq 300); do [[ -s $T/turn.jsonl ]] && break; sleep 0.1; done
+"$KEEL_BIN/keel-panel" --key-file "$T/keys.toml" --station 2 --claim ood --role ood --set periscope_zoom=1 \
+  --wait 10 >"$T/panel.out" 2>&1
+rc=$?
+check "keel-panel: the OOD's order of periscope_zoom high is acknowledged (rc $rc) $(head -c 200 "$T/panel.out")" test $rc -eq 0
 wait $r1
 check "periscope renderer: three screenshots at t = 2, 6, 10 s (rc=$?) $(head -c 200 "$T/r1.err")" test "$(wc -l <"$T/turn.jsonl")" -eq 3
 wait $r2
@@ -82,6 +91,9 @@ if len(turn) == 3 and len(plan) == 3:
             f"t = {s['t_s']:.0f} s: both renderers draw heading {s['heading_deg']:.2f} / {p['heading_deg']:.2f} deg "
             f"(truth {truth:.1f}; interpolated on t_sample_ns)")
         tap(s["dds"]["vehicle"] > 0 and s["dds"]["master"] > 0, f"t = {s['t_s']:.0f} s: samples taken {s['dds']}")
+    fov = [s["fov_v_deg"] for s in turn]
+    tap(abs(fov[0] - 32.0) < 0.01 and abs(fov[2] - 8.0) < 0.01,
+        f"periscope field from the master state's zoom: {fov[0]:.1f} deg at low power, {fov[2]:.1f} deg after high was ordered")
     ims = [np.asarray(Image.open(s["file"]).convert("RGB")).astype(float) for s in turn]
     for a, b, sa, sb in ((ims[0], ims[1], turn[0], turn[1]), (ims[1], ims[2], turn[1], turn[2])):
         d = np.abs(a - b).mean()

@@ -87,6 +87,9 @@ void apply_master(const keel::net::dds::WatchMaster& m, FrameInput& in) {
   in.scope_raised = m.controls[static_cast<size_t>(Field::kPeriscope)] >= 0.5;
   in.scope_az_deg = m.controls[static_cast<size_t>(Field::kPeriscopeAzimuthDeg)];
   in.scope_el_deg = m.controls[static_cast<size_t>(Field::kPeriscopeElevationDeg)];
+  // periscope_zoom: low or high power, the Type 18's 1.5x and 6x (config/vehicles/ssn.toml
+  // [periscope] magnification_low/_high; scene.cpp gives 32 and 8 deg fields for them).
+  in.zoom = m.controls[static_cast<size_t>(Field::kPeriscopeZoom)] >= 0.5 ? 6.0 : 1.5;
 }
 
 // Remote entities with the tracks this renderer has seen them run (one point a second).
@@ -399,7 +402,7 @@ int main(int argc, char** argv) {
   app.add_option("--contact", o.contacts, "TYPE,NORTH_M,EAST_M,DEPTH_M,HEADING_DEG[,SPEED_MPS] (with --state; repeat)");
   app.add_option("--scope-az", o.scope_az, "Periscope azimuth relative to the bow, deg (DDS: from the master state)");
   app.add_option("--scope-el", o.scope_el, "Periscope elevation, deg")->check(CLI::Range(-15.0, 60.0));
-  app.add_option("--zoom", o.zoom, "Periscope power: 1.5 (32 deg field) .. 6 (8 deg)")->check(CLI::Range(1.0, 12.0));
+  app.add_option("--zoom", o.zoom, "Periscope power: 1.5 (32 deg field) .. 6 (8 deg) (DDS: from the master state)")->check(CLI::Range(1.0, 12.0));
   app.add_flag("--scope-lowered", o.scope_lowered, "Periscope lowered (eye at the top of the sail)");
   app.add_option("--bottom-depth", o.bottom, "Ocean bottom depth, m")->check(CLI::Range(5.0, 11000.0));
   app.add_option("--plan-range", o.plan_range, "Plan view: metres from the centre to the top edge")->check(CLI::Range(50.0, 1e6));
