@@ -11,7 +11,7 @@
 #  - plan view: own ship, contacts and the torpedo's track where their positions put them
 set -uo pipefail
 source "$(dirname "$0")/../lib/tap.sh"
-plan 40  # the track, 11 pictures, 28 pixel checks
+plan 44  # the track, 13 pictures, 30 pixel checks
 : "${KEEL_BIN:?run through make test}"
 ROOT=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 OUT=${KEEL_BUILD:-$ROOT/build}/render-test
@@ -46,6 +46,13 @@ shot fog-20 --state "$OUT/d20.csv" --at 5 --sea-state 3 --scope-lowered
 shot fog-100 --state "$OUT/d100.csv" --at 5 --sea-state 3 --scope-lowered
 shot undersea-50 --view chase --state "$OUT/d50.csv" --at 5 --sea-state 4 --bottom-depth 90 --contact torpedo,70,25,47,200,0
 shot carpet-edge --state "$OUT/pd.csv" --at 40 --sea-state 3 --carpet-radius 208 --zoom 6 --scope-el -2
+# A surfaced contact beyond the own carpet gets a carpet of its own (the same waves about
+# its waterline); without it the hull stands on the far ocean's flat geometry.
+CC=ship,520,300,0,250,0
+shot contact-carpet --state "$OUT/pd.csv" --at 40 --sea-state 6 --sea-seed 3 --wind-from 200 --zoom 6 \
+  --carpet-radius 208 --contact "$CC"
+shot contact-carpet-off --state "$OUT/pd.csv" --at 40 --sea-state 6 --sea-seed 3 --wind-from 200 --zoom 6 \
+  --carpet-radius 208 --contact "$CC" --no-contact-carpets
 shot plan --view plan --state "$OUT/pd.csv" --at 180 --plan-range 2000 --contact "$SHIP" \
   --contact torpedo,150,90,30,80,8 --contact submarine,-600,700,60,300,4
 
@@ -179,6 +186,19 @@ tap(near(*at((150 + tn) / 2, (90 + te) / 2), (0.6 * 255 + 0.4 * 8, 0.6 * 153 + 0
 for n in ("periscope-ss2", "periscope-ss6", "undersea-50", "plan"):
     mm = load(n)[1]
     tap(mm["triangles"] >= 824 or n == "plan", f"{n}: {mm['triangles']} triangles")
+
+# The contact's carpet: drawn once, and it changes the picture only about the contact's
+# waterline (rows near the horizon, the columns its hull and carpet cover), nothing else.
+(a, ma), (b, mb) = load("contact-carpet"), load("contact-carpet-off")
+h, w = a.shape[:2]
+d = np.abs(a - b).mean(axis=2)
+ys, xs = np.nonzero(d)
+horizon = h / 2  # elevation 0: the horizon is at the centre row, less its dip (< 5 px here)
+tap(ma["contact_carpets"] == 1 and mb["contact_carpets"] == 0 and ma["triangles"] > mb["triangles"],
+    f"a carpet under the surfaced contact 600 m off ({ma['contact_carpets']}, {ma['triangles']} vs {mb['triangles']} triangles)")
+tap(len(ys) > 500 and ys.min() > horizon - 40 and ys.max() < horizon + 60,
+    f"it changes {len(ys)} pixels, all about the waterline (rows {ys.min() if len(ys) else -1}..{ys.max() if len(ys) else -1}, "
+    f"horizon {horizon:.0f})")
 PY
 [[ $? -eq 0 ]] || nok "pixel checks ran"
 exit $((fails > 0))

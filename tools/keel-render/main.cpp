@@ -61,6 +61,7 @@ struct Options {
   double bottom = 200.0;
   double plan_range = 2000.0;
   double carpet_radius = 1500.0;
+  bool no_contact_carpets = false;
   double timeout_s = 60.0;
   uint32_t domain = 0;
 };
@@ -181,6 +182,7 @@ int run(const Options& o) {
   ro.bottom_depth_m = o.bottom;
   ro.plan_range_m = o.plan_range;
   ro.carpet_radius_m = o.carpet_radius;
+  ro.contact_carpets = !o.no_contact_carpets;
   const bool headless = !o.screenshot.empty() || o.frames > 0;
   std::string err;
   std::unique_ptr<Context> ctx =
@@ -260,6 +262,7 @@ int run(const Options& o) {
     j["fov_v_deg"] = st.fov_v_deg;
     j["horizon_dip_deg"] = st.horizon_dip_deg;
     j["triangles"] = st.triangles;
+    j["contact_carpets"] = st.contact_carpets;
     j["sea_state"] = sea.state;
     j["hs_m"] = waves.hs_m();
     j["width"] = ctx->width();
@@ -300,6 +303,7 @@ int run(const Options& o) {
     j["fps"] = o.frames / secs;
     j["cpu_ms_per_frame"] = 1000.0 * cpu / o.frames;  // every thread (llvmpipe's too)
     j["triangles"] = st.triangles;
+    j["contact_carpets"] = st.contact_carpets;
     j["width"] = ctx->width();
     j["height"] = ctx->height();
     j["view"] = o.floor ? "floor" : o.view;
@@ -407,6 +411,8 @@ int main(int argc, char** argv) {
   app.add_option("--bottom-depth", o.bottom, "Ocean bottom depth, m")->check(CLI::Range(5.0, 11000.0));
   app.add_option("--plan-range", o.plan_range, "Plan view: metres from the centre to the top edge")->check(CLI::Range(50.0, 1e6));
   app.add_option("--carpet-radius", o.carpet_radius, "Wave carpet radius, m (far ocean beyond)")->check(CLI::Range(50.0, 20000.0));
+  app.add_flag("--no-contact-carpets", o.no_contact_carpets,
+               "No wave carpets under surfaced contacts beyond the own carpet (a far ship sits on the far ocean)");
   app.add_option("--frames", o.frames, "Benchmark: render N frames headless, print fps and triangles")->check(CLI::Range(1, 100000));
   app.add_flag("--floor", o.floor, "With --frames: only clear each frame and finish (the benchmark's floor)");
   app.add_option("--probe", o.probes, "NORTH_M,EAST_M,T_S: print the wave height there (to the last bit) and exit");

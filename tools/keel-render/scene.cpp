@@ -413,11 +413,11 @@ struct Renderer::Impl {
   RenderOptions opt;
   const dynamics::WaveField* waves = nullptr;
   GLuint sea_prog = 0, sky_prog = 0, obj_prog = 0, ui_prog = 0;
-  Mesh carpet, far, bottom, sub, ship, torpedo, missile;
+  Mesh carpet, far, bottom, sub, ship, torpedo, missile, ccarpet;
   GLuint ui_vao = 0, ui_vbo = 0;
-  MeshData carpet_data;
-  std::vector<double> ring_r;
-  size_t carpet_tris = 0, far_tris = 0, bottom_tris = 0;
+  MeshData carpet_data, ccarpet_data;
+  std::vector<double> ring_r, cring_r;
+  size_t carpet_tris = 0, far_tris = 0, bottom_tris = 0, ccarpet_tris = 0;
   std::vector<Vertex2d> ui;
   Vec3f sun = Vec3f(0.35f, 0.55f, -0.75f).normalized();
 
@@ -429,29 +429,39 @@ struct Renderer::Impl {
     glUniform3f(glGetUniformLocation(p, "u_sun"), sun.x(), sun.y(), sun.z());
   }
 
-  void build_carpet() {
-    const int nr = opt.carpet_rings, ns = opt.carpet_segments;
-    ring_r.clear();
-    const double r0 = 1.5, R = opt.carpet_radius_m;
-    for (int i = 0; i < nr; ++i) ring_r.push_back(r0 * std::pow(R / r0, static_cast<double>(i) / (nr - 1)));
-    carpet_data = MeshData{};
-    carpet_data.vert({0, 0, 0}, {0, 1, 0});  // centre
+  // A polar grid: a centre vertex and nr rings of ns vertices, radii growing geometrically
+  // from r0 to R (fine near the centre, coarse at the edge).
+  static void build_polar(int nr, int ns, double r0, double R, std::vector<double>& radii, MeshData& m) {
+    radii.clear();
+    for (int i = 0; i < nr; ++i) radii.push_back(r0 * std::pow(R / r0, static_cast<double>(i) / (nr - 1)));
+    m = MeshData{};
+    m.vert({0, 0, 0}, {0, 1, 0});  // centre
     for (int i = 0; i < nr; ++i) {
-      for (int j = 0; j < ns; ++j) carpet_data.vert({0, 0, 0}, {0, 1, 0});
+      for (int j = 0; j < ns; ++j) m.vert({0, 0, 0}, {0, 1, 0});
     }
     for (int j = 0; j < ns; ++j) {
       const auto a = static_cast<uint32_t>(1 + j), b = static_cast<uint32_t>(1 + (j + 1) % ns);
-      carpet_data.i.insert(carpet_data.i.end(), {0u, b, a});
+      m.i.insert(m.i.end(), {0u, b, a});
     }
     for (int i = 0; i + 1 < nr; ++i) {
       for (int j = 0; j < ns; ++j) {
         const auto a = static_cast<uint32_t>(1 + i * ns + j), b = static_cast<uint32_t>(1 + i * ns + (j + 1) % ns);
         const auto c = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
-        carpet_data.i.insert(carpet_data.i.end(), {a, b, d, a, d, c});
+        m.i.insert(m.i.end(), {a, b, d, a, d, c});
       }
     }
+  }
+
+  void build_carpet() {
+    const int ns = opt.carpet_segments;
+    const double R = opt.carpet_radius_m;
+    build_polar(opt.carpet_rings, ns, 1.5, R, ring_r, carpet_data);
     carpet_tris = carpet_data.i.size() / 3;
     carpet.upload(carpet_data, GL_DYNAMIC_DRAW);
+    build_polar(opt.contact_carpet_rings, opt.contact_carpet_segments, 2.0, opt.contact_carpet_radius_m, cring_r,
+                ccarpet_data);
+    ccarpet_tris = ccarpet_data.i.size() / 3;
+    ccarpet.upload(ccarpet_data, GL_DYNAMIC_DRAW);
     // The far ocean: flat rings from the carpet's edge (the same segments: no gap, no
     // T-junction) to 80 km, every vertex at the mean sea level.
     MeshData f;
@@ -479,8 +489,15 @@ struct Renderer::Impl {
   // Heights and normals of the carpet around (n0, e0) at time t: dynamics::WaveField::sample,
   // the kernel's own function; the waves fade to flat over the outer rings.
   void update_carpet(double n0, double e0, double t_s) {
-    const int nr = opt.carpet_rings, ns = opt.carpet_segments;
-    const double R = opt.carpet_radius_m, r_taper = opt.carpet_taper * R;
+    update_polar(carpet, carpet_data, ring_r, opt.carpet_segments, opt.carpet_radius_m, opt.carpet_taper, 0.0, 0.0,
+                 n0, e0, t_s);
+  }
+  // The same for any polar carpet centred (cn, ce) metres from the own ship at (n0, e0):
+  // vertices are relative to the own ship, like the own carpet's, so one view matrix draws both.
+  void update_polar(const Mesh& mesh, MeshData& data, const std::vector<double>& radii, int ns, double R,
+                    double taper, double cn, double ce, double n0, double e0, double t_s) {
+    const int nr = static_cast<int>(radii.size());
+    const double r_taper = taper * R;
     auto put = [&](size_t k, double dn, double de) {
       const double r = std::sqrt(dn * dn + de * de);
       double h = 0, sn = 0, se = 0;
@@ -491,16 +508,16 @@ struct Renderer::Impl {
           fade = 1.0 - u * u * (3.0 - 2.0 * u);
         }
         if (fade > 0.0) {
-          const dynamics::WaveSample s = waves->sample(n0 + dn, e0 + de, t_s);
+          const dynamics::WaveSample s = waves->sample(n0 + cn + dn, e0 + ce + de, t_s);
           h = fade * s.height_m;
           sn = fade * s.slope_n;
           se = fade * s.slope_e;
         }
       }
-      float* v = &carpet_data.v[k * 6];
-      v[0] = static_cast<float>(de);
+      float* v = &data.v[k * 6];
+      v[0] = static_cast<float>(ce + de);
       v[1] = static_cast<float>(h);
-      v[2] = static_cast<float>(-dn);
+      v[2] = static_cast<float>(-(cn + dn));
       const Vec3f nrm = Vec3f(static_cast<float>(-se), 1.0f, static_cast<float>(sn)).normalized();
       v[3] = nrm.x(), v[4] = nrm.y(), v[5] = nrm.z();
     };
@@ -509,8 +526,8 @@ struct Renderer::Impl {
       for (int i = i0; i < i1; ++i) {
         for (int j = 0; j < ns; ++j) {
           const double a = 2.0 * kPi * j / ns;
-          put(static_cast<size_t>(1 + i * ns + j), ring_r[static_cast<size_t>(i)] * std::cos(a),
-              ring_r[static_cast<size_t>(i)] * std::sin(a));
+          put(static_cast<size_t>(1 + i * ns + j), radii[static_cast<size_t>(i)] * std::cos(a),
+              radii[static_cast<size_t>(i)] * std::sin(a));
         }
       }
     };
@@ -520,9 +537,8 @@ struct Renderer::Impl {
     for (int k = 1; k < nt; ++k) pool.emplace_back(rings, nr * k / nt, nr * (k + 1) / nt);
     rings(0, nr / nt);
     for (auto& th : pool) th.join();
-    glBindBuffer(GL_ARRAY_BUFFER, carpet.vbo);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(carpet_data.v.size() * sizeof(float)),
-                    carpet_data.v.data());
+    glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(data.v.size() * sizeof(float)), data.v.data());
   }
 
   void line(float x0, float y0, float x1, float y1, float w, const std::array<float, 4>& c) {
@@ -730,6 +746,24 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp.data());
   carpet.draw();
   st.triangles += carpet_tris;
+  // Carpets under the surfaced contacts wholly beyond the own carpet (nearer ones already
+  // float on it); each fades to flat at its edge, where the far ocean takes over unseen.
+  auto surfaced = [](const Contact& c) {
+    return (c.type == ContactType::kShip || c.type == ContactType::kSubmarine) && c.pose.depth_m < 3.0;
+  };
+  if (opt.contact_carpets && waves != nullptr && !waves->calm()) {
+    for (const Contact& c : in.contacts) {
+      const double cn = c.pose.north_m - n0, ce = c.pose.east_m - e0, d = std::hypot(cn, ce);
+      if (!surfaced(c) || d - opt.contact_carpet_radius_m < opt.carpet_radius_m ||
+          d > opt.contact_carpet_max_range_m)
+        continue;
+      update_polar(ccarpet, ccarpet_data, cring_r, opt.contact_carpet_segments, opt.contact_carpet_radius_m,
+                   opt.carpet_taper, cn, ce, n0, e0, in.t_s);
+      ccarpet.draw();
+      st.triangles += ccarpet_tris;
+      ++st.contact_carpets;
+    }
+  }
 
   uniforms(obj_prog, eye, under, eye_depth);
   glUniformMatrix4fv(glGetUniformLocation(obj_prog, "u_vp"), 1, GL_FALSE, vp.data());
@@ -752,7 +786,12 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     draw_obj(bottom, model, {0.55f, 0.50f, 0.38f}, true);
   }
   if (!scope) draw_obj(sub, model_of(in.own, n0, e0), {0.14f, 0.15f, 0.16f}, false);
-  for (const Contact& c : in.contacts) draw_obj(mesh_of(c.type), model_of(c.pose, n0, e0), colour_of(c.type), false);
+  for (const Contact& c : in.contacts) {
+    Pose p = c.pose;
+    // A surfaced hull rides the sea under it (heave only: the kernel's own wave height).
+    if (surfaced(c) && waves != nullptr && !waves->calm()) p.depth_m -= waves->height_m(p.north_m, p.east_m, in.t_s);
+    draw_obj(mesh_of(c.type), model_of(p, n0, e0), colour_of(c.type), false);
+  }
 
   // Far ocean where the near pass drew nothing, rings back to front without depth.
   glDisable(GL_DEPTH_TEST);

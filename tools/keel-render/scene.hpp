@@ -50,6 +50,13 @@ struct RenderOptions {
   int carpet_segments = 128;
   double carpet_radius_m = 1500.0;
   double carpet_taper = 0.6;        // waves fade to flat from this fraction of the radius out
+  // A smaller carpet under every surfaced contact beyond the own carpet (so far ships sit in
+  // waves, not on the flat far ocean), and the contact heaves with the sea under it.
+  bool contact_carpets = true;
+  int contact_carpet_rings = 24;
+  int contact_carpet_segments = 48;
+  double contact_carpet_radius_m = 200.0;
+  double contact_carpet_max_range_m = 20000.0;
 };
 
 struct FrameStats {
@@ -59,6 +66,7 @@ struct FrameStats {
   double fov_v_deg = 0;
   double horizon_dip_deg = 0;  // geometric dip of the horizon below the eye's level
   double view_heading_deg = 0, view_pitch_deg = 0;
+  size_t contact_carpets = 0;  // carpets drawn under surfaced contacts this frame
 };
 
 class Renderer {
