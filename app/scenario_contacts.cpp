@@ -23,18 +23,21 @@ double wrap_pi(double a) noexcept {
 }  // namespace
 
 ScenarioContacts::ScenarioContacts(const std::vector<config::ScenarioContact>& contacts,
-                                   const net::dis::DisConfig& dis, const dynamics::NedOrigin& origin)
+                                   const net::dis::DisConfig& dis,
+                                   const dynamics::NedOrigin& origin)
     : dis_(dis), origin_(origin) {
   state_.reserve(contacts.size());
   uint16_t n = 0;
   for (const auto& c : contacts) {
     State s;
     s.id = {dis.id.site, static_cast<uint16_t>(dis.id.application + 1), ++n};
-    s.type = {static_cast<uint8_t>(c.type[0]), static_cast<uint8_t>(c.type[1]), static_cast<uint16_t>(c.type[2]),
-              static_cast<uint8_t>(c.type[3]), static_cast<uint8_t>(c.type[4]), static_cast<uint8_t>(c.type[5]),
+    s.type = {static_cast<uint8_t>(c.type[0]),  static_cast<uint8_t>(c.type[1]),
+              static_cast<uint16_t>(c.type[2]), static_cast<uint8_t>(c.type[3]),
+              static_cast<uint8_t>(c.type[4]),  static_cast<uint8_t>(c.type[5]),
               static_cast<uint8_t>(c.type[6])};
     s.force_id = c.force_id;
-    for (size_t i = 0; i < c.marking.size() && i + 1 < s.marking.size(); ++i) s.marking[i] = c.marking[i];
+    for (size_t i = 0; i < c.marking.size() && i + 1 < s.marking.size(); ++i)
+      s.marking[i] = c.marking[i];
     if (c.has_latlon) {
       config::ned_of(origin, c.lat_deg, c.lon_deg, s.north_m, s.east_m);
     } else {
@@ -51,9 +54,11 @@ ScenarioContacts::ScenarioContacts(const std::vector<config::ScenarioContact>& c
   }
 }
 
-void ScenarioContacts::destroyed(uint16_t site, uint16_t application, uint16_t entity, int64_t t_ns) noexcept {
+void ScenarioContacts::destroyed(uint16_t site, uint16_t application, uint16_t entity,
+                                 int64_t t_ns) noexcept {
   for (auto& s : state_) {
-    if (s.id.site == site && s.id.application == application && s.id.entity == entity && !s.destroyed) {
+    if (s.id.site == site && s.id.application == application && s.id.entity == entity &&
+        !s.destroyed) {
       advance(s, t_ns);
       s.destroyed = true;
       s.speed_mps = 0;
@@ -98,21 +103,26 @@ size_t ScenarioContacts::encode(const State& s, int64_t t_ns) noexcept {
   es.type = s.type;
   es.alt_type = s.type;
   const double drop = (s.north_m * s.north_m + s.east_m * s.east_m) / (2.0 * kEarthRadiusM);
-  const dynamics::Vec3 pos = origin_.ecef_from_ned(dynamics::Vec3(s.north_m, s.east_m, s.depth_m + drop));
+  const dynamics::Vec3 pos =
+      origin_.ecef_from_ned(dynamics::Vec3(s.north_m, s.east_m, s.depth_m + drop));
   es.location_m = {pos.x(), pos.y(), pos.z()};
-  const dynamics::Vec3 v = origin_.vec_ecef_from_ned(
-      dynamics::Vec3(s.speed_mps * std::cos(s.heading_rad), s.speed_mps * std::sin(s.heading_rad), 0.0));
-  es.velocity_mps = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+  const dynamics::Vec3 v = origin_.vec_ecef_from_ned(dynamics::Vec3(
+      s.speed_mps * std::cos(s.heading_rad), s.speed_mps * std::sin(s.heading_rad), 0.0));
+  es.velocity_mps = {static_cast<float>(v.x()), static_cast<float>(v.y()),
+                     static_cast<float>(v.z())};
   const dynamics::Geodetic g = dynamics::ecef_to_geodetic(pos);
-  const dynamics::Euler e = dynamics::dis_euler_from_ned(g.lat_rad, g.lon_rad, {0.0, 0.0, s.heading_rad});
-  es.orientation = {static_cast<float>(e.heading_rad), static_cast<float>(e.pitch_rad), static_cast<float>(e.roll_rad)};
+  const dynamics::Euler e =
+      dynamics::dis_euler_from_ned(g.lat_rad, g.lon_rad, {0.0, 0.0, s.heading_rad});
+  es.orientation = {static_cast<float>(e.heading_rad), static_cast<float>(e.pitch_rad),
+                    static_cast<float>(e.roll_rad)};
   es.appearance = s.destroyed ? (3u << 3) : 0u;
   es.dr.algorithm = 2;  // DRM(F,P,W)
   es.marking.set(std::string_view(s.marking.data()));
   return net::dis::encode(es, buf_);
 }
 
-void ScenarioContacts::poll(uint64_t /*tick*/, int64_t sim_time_ns, kernel::InputBatch& batch) noexcept {
+void ScenarioContacts::poll(uint64_t /*tick*/, int64_t sim_time_ns,
+                            kernel::InputBatch& batch) noexcept {
   for (auto& s : state_) {
     advance(s, sim_time_ns);
     // Dead reckoning holds a straight line: a turn of more than 2 deg since the last PDU sends one.
@@ -120,8 +130,8 @@ void ScenarioContacts::poll(uint64_t /*tick*/, int64_t sim_time_ns, kernel::Inpu
     if (!s.changed && !turned && sim_time_ns < s.next_ns) continue;
     const size_t n = encode(s, sim_time_ns);
     if (n == 0) continue;
-    if (batch.push(kernel::InputKind::kDisPdu, kChannel, sim_time_ns, std::span<const uint8_t>(buf_.data(), n)) !=
-        Status::kOk) {
+    if (batch.push(kernel::InputKind::kDisPdu, kChannel, sim_time_ns,
+                   std::span<const uint8_t>(buf_.data(), n)) != Status::kOk) {
       return;  // the batch is full: the rest next tick
     }
     s.changed = false;

@@ -27,12 +27,13 @@ namespace keel::app {
 class ScenarioContacts final : public kernel::InputSource, public kernel::ContactDamage {
  public:
   static constexpr uint8_t kChannel = 9;
-  ScenarioContacts(const std::vector<config::ScenarioContact>& contacts, const net::dis::DisConfig& dis,
-                   const dynamics::NedOrigin& origin);
+  ScenarioContacts(const std::vector<config::ScenarioContact>& contacts,
+                   const net::dis::DisConfig& dis, const dynamics::NedOrigin& origin);
 
   void poll(uint64_t tick, int64_t sim_time_ns, kernel::InputBatch& batch) noexcept override;
   [[nodiscard]] bool exhausted() const noexcept override { return true; }  // never holds a run open
-  void destroyed(uint16_t site, uint16_t application, uint16_t entity, int64_t t_ns) noexcept override;
+  void destroyed(uint16_t site, uint16_t application, uint16_t entity,
+                 int64_t t_ns) noexcept override;
 
   [[nodiscard]] size_t size() const noexcept { return state_.size(); }
   [[nodiscard]] net::dis::EntityId id(size_t i) const noexcept { return state_[i].id; }

@@ -5,8 +5,8 @@
 namespace keel::app {
 
 namespace {
-std::optional<std::string> read_shipped(const std::string& path, config::FileBundle& files, config::Diagnostics& diag,
-                                        const char* what) {
+std::optional<std::string> read_shipped(const std::string& path, config::FileBundle& files,
+                                        config::Diagnostics& diag, const char* what) {
   auto text = files.get(path);
   const std::string why = text ? std::string() : files.last_error();
   if (!text) {
@@ -20,15 +20,18 @@ std::optional<std::string> read_shipped(const std::string& path, config::FileBun
   }
   if (!text) {
     std::string shipped;
-    for (size_t i = 0; i < kEmbeddedWeaponCount; ++i) shipped += std::string(i ? ", " : "") + kEmbeddedWeapons[i].path;
-    diag.error(path, 0, "", std::string("cannot read ") + what + ": " + why + " (shipped: " + shipped + ")");
+    for (size_t i = 0; i < kEmbeddedWeaponCount; ++i)
+      shipped += std::string(i ? ", " : "") + kEmbeddedWeapons[i].path;
+    diag.error(path, 0, "",
+               std::string("cannot read ") + what + ": " + why + " (shipped: " + shipped + ")");
   }
   return text;
 }
 }  // namespace
 
 void read_weapons_section(config::Table& root, config::FileBundle& files, config::Diagnostics& diag,
-                          const config::VehicleFile& vehicle, const dynamics::NedOrigin& origin, WeaponsSetup& out) {
+                          const config::VehicleFile& vehicle, const dynamics::NedOrigin& origin,
+                          WeaponsSetup& out) {
   if (auto s = root.table("weapons", false)) {
     out.enabled = s->boolean("enabled", out.enabled);
     if (s->has("missions")) out.missions = s->strings("missions", false);
@@ -42,13 +45,16 @@ void read_weapons_section(config::Table& root, config::FileBundle& files, config
     (void)config::load_torpedo_file(*t, vehicle.weapon_files.torpedo, diag, out.config.torpedo);
   }
   if (auto t = read_shipped(vehicle.weapon_files.harpoon, files, diag, "Harpoon file")) {
-    (void)config::load_missile_file(*t, vehicle.weapon_files.harpoon, diag, out.config.harpoon, true);
+    (void)config::load_missile_file(*t, vehicle.weapon_files.harpoon, diag, out.config.harpoon,
+                                    true);
   }
   if (auto t = read_shipped(vehicle.weapon_files.tomahawk, files, diag, "Tomahawk file")) {
-    (void)config::load_missile_file(*t, vehicle.weapon_files.tomahawk, diag, out.config.tomahawk, false);
+    (void)config::load_missile_file(*t, vehicle.weapon_files.tomahawk, diag, out.config.tomahawk,
+                                    false);
   }
   if (out.missions.size() > kernel::weapons::kMaxMissions) {
-    diag.error("[weapons]", 0, "missions", "at most " + std::to_string(kernel::weapons::kMaxMissions) + " missions");
+    diag.error("[weapons]", 0, "missions",
+               "at most " + std::to_string(kernel::weapons::kMaxMissions) + " missions");
   }
   out.config.mission_count = 0;
   for (size_t i = 0; i < out.missions.size() && i < kernel::weapons::kMaxMissions; ++i) {

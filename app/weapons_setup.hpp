@@ -3,7 +3,8 @@
 //   [weapons]
 //   enabled = true                                # tubes, torpedoes, missiles (kernel/weapons)
 //   missions = ["config/missions/strike-1.toml"]  # tomahawk_mission 1, 2, ... in this order
-//   own_lethal_m = 50                             # a remote Detonation this close damages the own ship
+//   own_lethal_m = 50                             # a remote Detonation this close damages the own
+//   ship
 //
 // The tubes and the load come from the vehicle file's [weapons] (no [weapons] there: no
 // tubes); the weapon files it names and the missions are read here, through the
@@ -33,6 +34,7 @@ struct WeaponsSetup {
 
 // Reads [weapons] (optional) and, with the vehicle's [weapons], every weapon file and mission.
 void read_weapons_section(config::Table& root, config::FileBundle& files, config::Diagnostics& diag,
-                          const config::VehicleFile& vehicle, const dynamics::NedOrigin& origin, WeaponsSetup& out);
+                          const config::VehicleFile& vehicle, const dynamics::NedOrigin& origin,
+                          WeaponsSetup& out);
 
 }  // namespace keel::app

@@ -43,7 +43,11 @@ void read_munition(Table& root, w::MunitionType& out) {
   if (!d) return;
   const std::string type = d->string("munition_type");
   if (!parse_munition(type, out)) {
-    d->error("munition_type", "'" + type + "' is not a DIS munition type: kind.domain.country.category[.sub[.specific[.extra]]] with kind 2 (SISO-REF-010)");
+    d->error(
+        "munition_type",
+        "'" + type +
+            "' is not a DIS munition type: kind.domain.country.category[.sub[.specific[.extra]]] "
+            "with kind 2 (SISO-REF-010)");
   }
   out.warhead = static_cast<uint16_t>(d->integer("warhead", 0, 65535, 1000));
   out.fuse = static_cast<uint16_t>(d->integer("fuse", 0, 65535, 1000));
@@ -53,7 +57,8 @@ void read_munition(Table& root, w::MunitionType& out) {
 
 }  // namespace
 
-void ned_of(const dynamics::NedOrigin& origin, double lat_deg, double lon_deg, double& north_m, double& east_m) {
+void ned_of(const dynamics::NedOrigin& origin, double lat_deg, double lon_deg, double& north_m,
+            double& east_m) {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   const dynamics::Vec3 ecef = dynamics::geodetic_to_ecef({lat_deg * kDeg, lon_deg * kDeg, 0.0});
   const dynamics::Vec3 ned = origin.ned_from_ecef(ecef);
@@ -64,20 +69,28 @@ void ned_of(const dynamics::NedOrigin& origin, double lat_deg, double lon_deg, d
 void read_weapons_table(Table& t, w::LoadOut& out, WeaponFiles& files) {
   out.tubes = static_cast<size_t>(t.integer("tubes", 1, 4, 4));
   if (auto s = t.table("stowed", false)) {
-    out.stowed[static_cast<size_t>(w::WeaponKind::kTorpedo)] = static_cast<uint16_t>(s->integer("torpedo", 0, 100, 0));
-    out.stowed[static_cast<size_t>(w::WeaponKind::kHarpoon)] = static_cast<uint16_t>(s->integer("harpoon", 0, 100, 0));
-    out.stowed[static_cast<size_t>(w::WeaponKind::kTomahawk)] = static_cast<uint16_t>(s->integer("tomahawk", 0, 100, 0));
+    out.stowed[static_cast<size_t>(w::WeaponKind::kTorpedo)] =
+        static_cast<uint16_t>(s->integer("torpedo", 0, 100, 0));
+    out.stowed[static_cast<size_t>(w::WeaponKind::kHarpoon)] =
+        static_cast<uint16_t>(s->integer("harpoon", 0, 100, 0));
+    out.stowed[static_cast<size_t>(w::WeaponKind::kTomahawk)] =
+        static_cast<uint16_t>(s->integer("tomahawk", 0, 100, 0));
     s->finish();
   }
   if (t.has("preloaded")) {
     const auto pre = t.strings("preloaded");
     if (pre.size() > out.tubes) t.error("preloaded", "more entries than tubes");
     for (size_t i = 0; i < pre.size() && i < out.tubes; ++i) {
-      if (pre[i] == "torpedo") out.preloaded[i] = w::WeaponKind::kTorpedo;
-      else if (pre[i] == "harpoon") out.preloaded[i] = w::WeaponKind::kHarpoon;
-      else if (pre[i] == "tomahawk") out.preloaded[i] = w::WeaponKind::kTomahawk;
-      else if (pre[i] == "empty") out.preloaded[i] = w::WeaponKind::kNone;
-      else t.error("preloaded", "'" + pre[i] + "': allowed torpedo, harpoon, tomahawk, empty");
+      if (pre[i] == "torpedo")
+        out.preloaded[i] = w::WeaponKind::kTorpedo;
+      else if (pre[i] == "harpoon")
+        out.preloaded[i] = w::WeaponKind::kHarpoon;
+      else if (pre[i] == "tomahawk")
+        out.preloaded[i] = w::WeaponKind::kTomahawk;
+      else if (pre[i] == "empty")
+        out.preloaded[i] = w::WeaponKind::kNone;
+      else
+        t.error("preloaded", "'" + pre[i] + "': allowed torpedo, harpoon, tomahawk, empty");
     }
   }
   out.reload_s = t.quantity("reload_time", D::kTime, 0.0, 3600.0, true);
@@ -90,7 +103,8 @@ void read_weapons_table(Table& t, w::LoadOut& out, WeaponFiles& files) {
   t.finish();
 }
 
-bool load_torpedo_file(const std::string& text, const std::string& file, Diagnostics& diag, w::TorpedoSpec& o) {
+bool load_torpedo_file(const std::string& text, const std::string& file, Diagnostics& diag,
+                       w::TorpedoSpec& o) {
   const size_t before = diag.lines().size();
   auto doc = Document::parse_text(text, file, diag);
   if (!doc) return false;
@@ -99,7 +113,8 @@ bool load_torpedo_file(const std::string& text, const std::string& file, Diagnos
   (void)root.string("source");
   if (auto t = root.table("torpedo")) {
     auto speeds = t->quantities("speeds", D::kSpeed, 1, w::kMaxSpeedSettings, 1.0, 50.0, true);
-    auto ranges = t->quantities("ranges", D::kLength, 1, w::kMaxSpeedSettings, 100.0, 200000.0, true);
+    auto ranges =
+        t->quantities("ranges", D::kLength, 1, w::kMaxSpeedSettings, 100.0, 200000.0, true);
     if (speeds.size() != ranges.size()) t->error("ranges", "give one range per speed setting");
     o.speed_count = std::min(speeds.size(), ranges.size());
     for (size_t i = 0; i < o.speed_count; ++i) o.speeds[i] = {speeds[i], ranges[i]};
@@ -126,8 +141,8 @@ bool load_torpedo_file(const std::string& text, const std::string& file, Diagnos
   return diag.lines().size() == before;
 }
 
-bool load_missile_file(const std::string& text, const std::string& file, Diagnostics& diag, w::MissileSpec& o,
-                       bool harpoon) {
+bool load_missile_file(const std::string& text, const std::string& file, Diagnostics& diag,
+                       w::MissileSpec& o, bool harpoon) {
   const size_t before = diag.lines().size();
   auto doc = Document::parse_text(text, file, diag);
   if (!doc) return false;
@@ -158,7 +173,8 @@ bool load_missile_file(const std::string& text, const std::string& file, Diagnos
     }
     o.lethal_radius_m = t->quantity("lethal_radius", D::kLength, 0.5, 500.0, true);
     o.es_interval_s = t->quantity("es_interval", D::kTime, 0.05, 30.0, false);
-    if (o.launch_min_depth_m > o.launch_max_depth_m) t->error("launch_min_depth", "deeper than launch_max_depth");
+    if (o.launch_min_depth_m > o.launch_max_depth_m)
+      t->error("launch_min_depth", "deeper than launch_max_depth");
     t->finish();
   }
   read_munition(root, o.munition);
@@ -184,8 +200,8 @@ bool load_mission_file(const std::string& text, const std::string& file, Diagnos
   };
   auto wps = root.tables("waypoints");
   if (wps.size() < 8 || wps.size() > w::kMaxWaypoints) {
-    root.error("waypoints", "a mission has 8.." + std::to_string(w::kMaxWaypoints) + " [[waypoints]] (found " +
-                                std::to_string(wps.size()) + ")");
+    root.error("waypoints", "a mission has 8.." + std::to_string(w::kMaxWaypoints) +
+                                " [[waypoints]] (found " + std::to_string(wps.size()) + ")");
   }
   o.waypoint_count = 0;
   for (auto& t : wps) {

@@ -38,6 +38,7 @@ bool load_mission_file(const std::string& text, const std::string& file, Diagnos
                        const dynamics::NedOrigin& origin, kernel::weapons::Mission& out);
 
 // North/east about `origin` of a point on the sea at lat/lon (the tangent plane).
-void ned_of(const dynamics::NedOrigin& origin, double lat_deg, double lon_deg, double& north_m, double& east_m);
+void ned_of(const dynamics::NedOrigin& origin, double lat_deg, double lon_deg, double& north_m,
+            double& east_m);
 
 }  // namespace keel::config

@@ -26,9 +26,10 @@ enum class TubeState : uint8_t {
   kDoorShutting = 8,
 };
 inline constexpr std::array<std::string_view, 9> kTubeStateNames{
-    "empty", "reloading", "loaded", "flooding", "flooded", "door_opening", "door_open", "fired", "door_shutting"};
-inline constexpr std::array<std::string_view, kWeaponKinds> kWeaponKindNames{"none", "torpedo", "harpoon",
-                                                                             "tomahawk"};
+    "empty",        "reloading", "loaded", "flooding",     "flooded",
+    "door_opening", "door_open", "fired",  "door_shutting"};
+inline constexpr std::array<std::string_view, kWeaponKinds> kWeaponKindNames{"none", "torpedo",
+                                                                             "harpoon", "tomahawk"};
 
 // Why an order was refused (the last one is shown; each is a registered reason).
 enum class Refusal : uint8_t {
@@ -83,15 +84,16 @@ struct WeaponsReadout {
   uint8_t last_refusal = 0;  // Refusal
   uint8_t solution_valid = 0, solution_source = 0;
   uint8_t fc_valid = 0, fc_in_range = 0;
-  uint8_t damage = 0;        // own ship: 0 none, 1 slight, 2 moderate, 3 destroyed (DIS appearance)
+  uint8_t damage = 0;  // own ship: 0 none, 1 slight, 2 moderate, 3 destroyed (DIS appearance)
   uint8_t reserved = 0;
-  uint32_t alarms = 0;       // WeaponsAlarm bits
+  uint32_t alarms = 0;                          // WeaponsAlarm bits
   std::array<uint16_t, kWeaponKinds> stowed{};  // remaining load by WeaponKind
   uint32_t launched = 0, in_flight = 0, detonations = 0, hits = 0, refusals = 0;
-  uint32_t own_hits = 0;     // remote detonations within lethal range of the own ship
+  uint32_t own_hits = 0;  // remote detonations within lethal range of the own ship
   std::array<TubeReadout, kMaxTubes> tubes{};
   // Target solution (as entered) and fire control (for the selected torpedo speed).
-  double solution_bearing_deg = 0, solution_range_m = 0, solution_course_deg = 0, solution_speed_kn = 0;
+  double solution_bearing_deg = 0, solution_range_m = 0, solution_course_deg = 0,
+         solution_speed_kn = 0;
   double target_bearing_deg = 0, target_range_m = 0, aob_deg = 0;
   double lead_deg = 0, gyro_deg = 0, torpedo_course_deg = 0, run_time_s = 0;
 };

@@ -47,7 +47,7 @@ struct TargetSolution {
   double ref_east_m = 0;
   double bearing_rad = 0;  // true, from the attack centre
   double range_m = 0;
-  double course_rad = 0;   // the target's
+  double course_rad = 0;  // the target's
   double speed_mps = 0;
   void hash(StateHasher& h) const noexcept {
     h.boolean(valid);
@@ -63,15 +63,15 @@ struct TargetSolution {
 };
 
 struct FireControl {
-  bool valid = false;     // an intercept exists
-  bool in_range = false;  // and the run is within the weapon's range
+  bool valid = false;                            // an intercept exists
+  bool in_range = false;                         // and the run is within the weapon's range
   double target_north_m = 0, target_east_m = 0;  // the target now
-  double bearing_rad = 0;   // line of sight from the tube, now
-  double range_m = 0;       // from the tube, now
-  double aob_rad = 0;       // angle on the bow, starboard positive, (-pi, pi]
-  double lead_rad = 0;      // torpedo course minus line of sight
-  double course_rad = 0;    // torpedo (gyro) course, true
-  double gyro_rad = 0;      // relative to own heading
+  double bearing_rad = 0;                        // line of sight from the tube, now
+  double range_m = 0;                            // from the tube, now
+  double aob_rad = 0;                            // angle on the bow, starboard positive, (-pi, pi]
+  double lead_rad = 0;                           // torpedo course minus line of sight
+  double course_rad = 0;                         // torpedo (gyro) course, true
+  double gyro_rad = 0;                           // relative to own heading
   double run_time_s = 0;
   double run_m = 0;
   double aim_north_m = 0, aim_east_m = 0;  // the intercept point
@@ -85,17 +85,21 @@ struct FireControl {
 };
 
 // The target's position at t_ns from a solution.
-inline void target_at(const TargetSolution& s, int64_t t_ns, double& north_m, double& east_m) noexcept {
+inline void target_at(const TargetSolution& s, int64_t t_ns, double& north_m,
+                      double& east_m) noexcept {
   const double dt = static_cast<double>(t_ns - s.t_ns) * 1e-9;
-  north_m = s.ref_north_m + s.range_m * std::cos(s.bearing_rad) + s.speed_mps * std::cos(s.course_rad) * dt;
-  east_m = s.ref_east_m + s.range_m * std::sin(s.bearing_rad) + s.speed_mps * std::sin(s.course_rad) * dt;
+  north_m = s.ref_north_m + s.range_m * std::cos(s.bearing_rad) +
+            s.speed_mps * std::cos(s.course_rad) * dt;
+  east_m = s.ref_east_m + s.range_m * std::sin(s.bearing_rad) +
+           s.speed_mps * std::sin(s.course_rad) * dt;
 }
 
 // Fire control for a torpedo of speed v_torpedo_mps and range weapon_range_m fired now
 // (t_ns) from the tube of an own ship at (own_north_m, own_east_m) heading own_heading_rad.
 inline FireControl compute_fire_control(const TargetSolution& s, int64_t t_ns, double own_north_m,
-                                        double own_east_m, double own_heading_rad, double tube_parallax_m,
-                                        double v_torpedo_mps, double weapon_range_m) noexcept {
+                                        double own_east_m, double own_heading_rad,
+                                        double tube_parallax_m, double v_torpedo_mps,
+                                        double weapon_range_m) noexcept {
   FireControl fc;
   if (!s.valid || !(v_torpedo_mps > 0)) return fc;
   target_at(s, t_ns, fc.target_north_m, fc.target_east_m);
@@ -141,7 +145,8 @@ inline FireControl compute_fire_control(const TargetSolution& s, int64_t t_ns, d
 
 // The closed form the TDC must agree with: sin L = v_t sin(AOB) / v_torpedo. AOB starboard
 // positive (target's starboard side seen); the lead is toward the target's motion.
-inline double closed_form_lead_rad(double aob_rad, double v_target_mps, double v_torpedo_mps) noexcept {
+inline double closed_form_lead_rad(double aob_rad, double v_target_mps,
+                                   double v_torpedo_mps) noexcept {
   return std::asin(v_target_mps * std::sin(aob_rad) / v_torpedo_mps);
 }
 

@@ -23,7 +23,8 @@ double contact_up_m(const Contact& c) noexcept {
 }
 
 // Closest approach of the segment a -> b to point p (3D); `f` the fraction along it.
-double segment_distance(const double a[3], const double b[3], const double p[3], double& f) noexcept {
+double segment_distance(const double a[3], const double b[3], const double p[3],
+                        double& f) noexcept {
   double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   double w[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]};
   const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -100,10 +101,11 @@ void Weapon::hash(StateHasher& h) const noexcept {
   h.f64(last_tgt_east_m);
 }
 
-WeaponsComponent::WeaponsComponent(const WeaponsConfig& cfg, const ControlState& controls, const OwnShip& own,
-                                   const ContactList* contacts, ContactDamage* damage, WeaponsNet* net,
-                                   const sensors::SensorsComponent* sensors, const crew::Arbiter* crew,
-                                   Rejections& rejections)
+WeaponsComponent::WeaponsComponent(const WeaponsConfig& cfg, const ControlState& controls,
+                                   const OwnShip& own, const ContactList* contacts,
+                                   ContactDamage* damage, WeaponsNet* net,
+                                   const sensors::SensorsComponent* sensors,
+                                   const crew::Arbiter* crew, Rejections& rejections)
     : cfg_(cfg),
       controls_(controls),
       own_(own),
@@ -126,7 +128,8 @@ WeaponsComponent::WeaponsComponent(const WeaponsConfig& cfg, const ControlState&
   fill_readout(0);
 }
 
-void WeaponsComponent::refuse(Refusal r, uint8_t tube, uint64_t tick, std::string_view detail) noexcept {
+void WeaponsComponent::refuse(Refusal r, uint8_t tube, uint64_t tick,
+                              std::string_view detail) noexcept {
   const auto i = static_cast<size_t>(r);
   ++refused_[i];
   last_refusal_ = r;
@@ -138,13 +141,16 @@ double WeaponsComponent::torpedo_speed(double ordered_mps, double* range_m) cons
   const TorpedoSpec& t = cfg_.torpedo;
   size_t best = 0;
   for (size_t i = 1; i < t.speed_count; ++i) {
-    if (std::fabs(t.speeds[i].speed_mps - ordered_mps) < std::fabs(t.speeds[best].speed_mps - ordered_mps)) best = i;
+    if (std::fabs(t.speeds[i].speed_mps - ordered_mps) <
+        std::fabs(t.speeds[best].speed_mps - ordered_mps))
+      best = i;
   }
   if (range_m != nullptr) *range_m = t.speed_count > 0 ? t.speeds[best].range_m : 0.0;
   return t.speed_count > 0 ? t.speeds[best].speed_mps : 0.0;
 }
 
-NetEntity WeaponsComponent::nearest_contact_to(double north_m, double east_m, double within_m) const noexcept {
+NetEntity WeaponsComponent::nearest_contact_to(double north_m, double east_m,
+                                               double within_m) const noexcept {
   NetEntity best{};
   if (contacts_ == nullptr) return best;
   double best_d = within_m;
@@ -165,20 +171,29 @@ void WeaponsComponent::tube_timers(int64_t t_ns) noexcept {
     Tube& t = tubes_[i];
     if (t_ns < t.until_ns) continue;
     switch (t.state) {
-      case TubeState::kReloading: t.state = TubeState::kLoaded; break;
-      case TubeState::kFlooding: t.state = TubeState::kFlooded; break;
-      case TubeState::kDoorOpening: t.state = TubeState::kDoorOpen; break;
+      case TubeState::kReloading:
+        t.state = TubeState::kLoaded;
+        break;
+      case TubeState::kFlooding:
+        t.state = TubeState::kFlooded;
+        break;
+      case TubeState::kDoorOpening:
+        t.state = TubeState::kDoorOpen;
+        break;
       case TubeState::kDoorShutting:
         // A fired tube is drained once its door is shut; a loaded one stays flooded.
         t.state = t.weapon == WeaponKind::kNone ? TubeState::kEmpty : TubeState::kFlooded;
         break;
-      default: break;
+      default:
+        break;
     }
   }
 }
 
 void WeaponsComponent::tube_orders(const TickContext& ctx, int64_t t_ns) noexcept {
-  auto edge = [&](Field f) { return controls_.get(f) != 0 && last_ctl_[static_cast<size_t>(f)] == 0; };
+  auto edge = [&](Field f) {
+    return controls_.get(f) != 0 && last_ctl_[static_cast<size_t>(f)] == 0;
+  };
   const auto sel = static_cast<size_t>(std::clamp(controls_.get(Field::kTube), 1.0, 4.0));
   const auto tube_no = static_cast<uint8_t>(sel);
   if (sel > cfg_.load.tubes) {
@@ -190,7 +205,8 @@ void WeaponsComponent::tube_orders(const TickContext& ctx, int64_t t_ns) noexcep
   }
   Tube& t = tubes_[sel - 1];
   if (edge(Field::kTubeLoad)) {
-    const auto kind = static_cast<WeaponKind>(static_cast<uint8_t>(controls_.get(Field::kLoadWeapon)) + 1);
+    const auto kind =
+        static_cast<WeaponKind>(static_cast<uint8_t>(controls_.get(Field::kLoadWeapon)) + 1);
     if (t.state != TubeState::kEmpty) {
       refuse(Refusal::kTubeBusy, tube_no, ctx.tick, "load: the tube is not empty and drained");
     } else if (stowed_[static_cast<size_t>(kind)] == 0) {
@@ -216,7 +232,8 @@ void WeaponsComponent::tube_orders(const TickContext& ctx, int64_t t_ns) noexcep
     if (t.state == TubeState::kEmpty || t.state == TubeState::kReloading) {
       refuse(Refusal::kTubeEmpty, tube_no, ctx.tick, "open door: nothing loaded in the tube");
     } else if (t.state == TubeState::kLoaded || t.state == TubeState::kFlooding) {
-      refuse(Refusal::kNotFlooded, tube_no, ctx.tick, "open door: the tube is not flooded (equalised)");
+      refuse(Refusal::kNotFlooded, tube_no, ctx.tick,
+             "open door: the tube is not flooded (equalised)");
     } else if (t.state != TubeState::kFlooded) {
       refuse(Refusal::kTubeBusy, tube_no, ctx.tick, "open door: the door is open or moving");
     } else {
@@ -236,7 +253,8 @@ void WeaponsComponent::tube_orders(const TickContext& ctx, int64_t t_ns) noexcep
 
 void WeaponsComponent::take_solutions(const TickContext& ctx, int64_t t_ns) noexcept {
   (void)ctx;
-  const auto edge = controls_.get(Field::kTdcEnter) != 0 && last_ctl_[static_cast<size_t>(Field::kTdcEnter)] == 0;
+  const auto edge =
+      controls_.get(Field::kTdcEnter) != 0 && last_ctl_[static_cast<size_t>(Field::kTdcEnter)] == 0;
   if (edge) {
     // A solution by order: bearing and range from the attack centre now.
     solution_.valid = true;
@@ -266,8 +284,8 @@ void WeaponsComponent::take_solutions(const TickContext& ctx, int64_t t_ns) noex
   }
   double range_m = 0;
   const double v = torpedo_speed(controls_.get(Field::kTorpedoSpeedKn) * kKnToMps, &range_m);
-  fc_ = compute_fire_control(solution_, t_ns, own_.pos_ned_m[0], own_.pos_ned_m[1], own_.heading_rad,
-                             cfg_.load.tube_parallax_m, v, range_m);
+  fc_ = compute_fire_control(solution_, t_ns, own_.pos_ned_m[0], own_.pos_ned_m[1],
+                             own_.heading_rad, cfg_.load.tube_parallax_m, v, range_m);
 }
 
 bool WeaponsComponent::check_launch(WeaponKind kind, uint8_t tube, uint64_t tick) noexcept {
@@ -286,7 +304,8 @@ bool WeaponsComponent::check_launch(WeaponKind kind, uint8_t tube, uint64_t tick
     case TubeState::kFired:
       refuse(Refusal::kTubeEmpty, tube, tick, "launch: the tube is empty");
       return false;
-    default: break;
+    default:
+      break;
   }
   if (t.weapon != kind) {
     refuse(Refusal::kWrongWeapon, tube, tick, "launch: the tube holds another weapon");
@@ -327,7 +346,9 @@ bool WeaponsComponent::check_launch(WeaponKind kind, uint8_t tube, uint64_t tick
 }
 
 void WeaponsComponent::fire_orders(const TickContext& ctx, int64_t t_ns) noexcept {
-  auto edge = [&](Field f) { return controls_.get(f) != 0 && last_ctl_[static_cast<size_t>(f)] == 0; };
+  auto edge = [&](Field f) {
+    return controls_.get(f) != 0 && last_ctl_[static_cast<size_t>(f)] == 0;
+  };
   const auto tube = static_cast<uint8_t>(std::clamp(controls_.get(Field::kTube), 1.0, 4.0));
   if (edge(Field::kTorpedoFire) && check_launch(WeaponKind::kTorpedo, tube, ctx.tick)) {
     const bool tdc = controls_.get(Field::kTorpedoAim) != 0;
@@ -338,7 +359,8 @@ void WeaponsComponent::fire_orders(const TickContext& ctx, int64_t t_ns) noexcep
         refuse(Refusal::kNoSolution, tube, ctx.tick, "fire on the TDC: no valid target solution");
         ok = false;
       } else if (!fc_.in_range) {
-        refuse(Refusal::kOutOfRange, tube, ctx.tick, "fire on the TDC: the intercept is beyond the run");
+        refuse(Refusal::kOutOfRange, tube, ctx.tick,
+               "fire on the TDC: the intercept is beyond the run");
         ok = false;
       }
       course = fc_.course_rad;
@@ -349,27 +371,31 @@ void WeaponsComponent::fire_orders(const TickContext& ctx, int64_t t_ns) noexcep
     }
   }
   if (edge(Field::kHarpoonLaunch) && check_launch(WeaponKind::kHarpoon, tube, ctx.tick)) {
-    (void)launch(WeaponKind::kHarpoon, tube, controls_.get(Field::kHarpoonBearingDeg) * kDegToRad, 0, 0, 0, t_ns);
+    (void)launch(WeaponKind::kHarpoon, tube, controls_.get(Field::kHarpoonBearingDeg) * kDegToRad,
+                 0, 0, 0, t_ns);
   }
   if (edge(Field::kTomahawkLaunch)) {
     const auto m = static_cast<size_t>(controls_.get(Field::kTomahawkMission));
     bool known = false;
     for (size_t i = 0; i < cfg_.mission_count; ++i) known = known || cfg_.missions[i].number == m;
     if (m == 0 || !known) {
-      refuse(Refusal::kNoMission, tube, ctx.tick, "Tomahawk launch: no mission loaded by that number");
+      refuse(Refusal::kNoMission, tube, ctx.tick,
+             "Tomahawk launch: no mission loaded by that number");
     } else if (check_launch(WeaponKind::kTomahawk, tube, ctx.tick)) {
-      (void)launch(WeaponKind::kTomahawk, tube, own_.heading_rad, 0, 0, static_cast<uint8_t>(m), t_ns);
+      (void)launch(WeaponKind::kTomahawk, tube, own_.heading_rad, 0, 0, static_cast<uint8_t>(m),
+                   t_ns);
     }
   }
 }
 
-bool WeaponsComponent::launch_free(WeaponKind kind, double course_rad, double depth_m, double speed_mps,
-                                   uint8_t mission, const TickContext& ctx) noexcept {
+bool WeaponsComponent::launch_free(WeaponKind kind, double course_rad, double depth_m,
+                                   double speed_mps, uint8_t mission,
+                                   const TickContext& ctx) noexcept {
   return launch(kind, 0, course_rad, depth_m, speed_mps, mission, ctx.sim_time_ns + ctx.dt_ns);
 }
 
-bool WeaponsComponent::launch(WeaponKind kind, uint8_t tube, double course_rad, double depth_m, double speed_mps,
-                              uint8_t mission, int64_t t_ns) noexcept {
+bool WeaponsComponent::launch(WeaponKind kind, uint8_t tube, double course_rad, double depth_m,
+                              double speed_mps, uint8_t mission, int64_t t_ns) noexcept {
   Weapon* w = nullptr;
   for (auto& p : pool_) {
     if (!p.active) {
@@ -404,7 +430,8 @@ bool WeaponsComponent::launch(WeaponKind kind, uint8_t tube, double course_rad, 
     w->wire_course_ctl = controls_.get(Field::kTorpedoCourseDeg);
     w->wire_depth_ctl = controls_.get(Field::kTorpedoDepthM);
     // The fire-control target (if any) near the solution's intercept names the Fire PDU's target.
-    if (solution_.valid) w->target = nearest_contact_to(fc_.target_north_m, fc_.target_east_m, 1000.0);
+    if (solution_.valid)
+      w->target = nearest_contact_to(fc_.target_north_m, fc_.target_east_m, 1000.0);
   } else {
     w->speed_mps = 0;
     w->range_m = missile_spec(cfg_, kind).range_m;
@@ -432,7 +459,8 @@ bool WeaponsComponent::launch(WeaponKind kind, uint8_t tube, double course_rad, 
     w->launch_index = 0xFFFF;
   }
   enter_phase(*w, kind == WeaponKind::kTorpedo ? Phase::kRunOut : Phase::kEject, t_ns);
-  const MunitionType& mt = kind == WeaponKind::kTorpedo ? cfg_.torpedo.munition : missile_spec(cfg_, kind).munition;
+  const MunitionType& mt =
+      kind == WeaponKind::kTorpedo ? cfg_.torpedo.munition : missile_spec(cfg_, kind).munition;
   if (net_ != nullptr) w->event = net_->fire(mt, w->id, w->target, pose(*w), w->range_m, t_ns);
   if (w->launch_index != 0xFFFF) launches_[w->launch_index].event = w->event;
   return true;
@@ -461,8 +489,8 @@ WeaponPose WeaponsComponent::pose(const Weapon& w) const noexcept {
   return p;
 }
 
-bool WeaponsComponent::fuse(Weapon& w, double prev_n, double prev_e, double prev_up, double radius_m,
-                            int64_t t_ns) noexcept {
+bool WeaponsComponent::fuse(Weapon& w, double prev_n, double prev_e, double prev_up,
+                            double radius_m, int64_t t_ns) noexcept {
   if (contacts_ == nullptr) return false;
   const double a[3] = {prev_n, prev_e, prev_up};
   const double b[3] = {w.north_m, w.east_m, w.up_m};
@@ -487,7 +515,8 @@ bool WeaponsComponent::fuse(Weapon& w, double prev_n, double prev_e, double prev
 
 void WeaponsComponent::end_weapon(Weapon& w, DetonationResult r, const Contact* hit, double miss_m,
                                   int64_t t_ns) noexcept {
-  const MunitionType& mt = w.kind == WeaponKind::kTorpedo ? cfg_.torpedo.munition : missile_spec(cfg_, w.kind).munition;
+  const MunitionType& mt =
+      w.kind == WeaponKind::kTorpedo ? cfg_.torpedo.munition : missile_spec(cfg_, w.kind).munition;
   NetEntity target = w.target;
   if (hit != nullptr) target = {hit->site, hit->application, hit->entity};
   if (net_ != nullptr) {
@@ -495,8 +524,11 @@ void WeaponsComponent::end_weapon(Weapon& w, DetonationResult r, const Contact* 
     net_->detonation(mt, w.id, target, w.event, p, r, t_ns);
     net_->weapon_state(mt, w.id, p, true, t_ns);
   }
-  if (hit != nullptr && damage_ != nullptr) damage_->destroyed(hit->site, hit->application, hit->entity, t_ns);
-  if (r == DetonationResult::kEntityImpact || (r == DetonationResult::kDetonation && miss_m <= 10.0)) ++hits_;
+  if (hit != nullptr && damage_ != nullptr)
+    damage_->destroyed(hit->site, hit->application, hit->entity, t_ns);
+  if (r == DetonationResult::kEntityImpact ||
+      (r == DetonationResult::kDetonation && miss_m <= 10.0))
+    ++hits_;
   ++dets_total_;
   if (det_count_ < kLogCapacity) {
     DetonationRecord& d = dets_[det_count_++];
@@ -529,7 +561,8 @@ void WeaponsComponent::step_torpedo(Weapon& w, double dt_s, int64_t t_ns) noexce
       ++wires_cut_;
       wire_alarm_until_ns_ = t_ns + 10'000'000'000;
     } else if (static_cast<uint8_t>(controls_.get(Field::kTube)) == w.tube) {
-      const double c = controls_.get(Field::kTorpedoCourseDeg), dep = controls_.get(Field::kTorpedoDepthM);
+      const double c = controls_.get(Field::kTorpedoCourseDeg),
+                   dep = controls_.get(Field::kTorpedoDepthM);
       if (c != w.wire_course_ctl) {
         w.wire_course_ctl = c;
         w.ordered_course_rad = c * kDegToRad;
@@ -579,21 +612,24 @@ void WeaponsComponent::step_torpedo(Weapon& w, double dt_s, int64_t t_ns) noexce
       if (w.phase != Phase::kHome) enter_phase(w, Phase::kHome, t_ns);
       // Lead pursuit: the collision course on the contact's own motion (pure pursuit when
       // the torpedo cannot close); remember where it was for a re-attack if it is lost.
-      w.ordered_course_rad = intercept_course(best.pos_ned_m[0] - w.north_m, best.pos_ned_m[1] - w.east_m,
-                                              best.vel_ned_mps[0], best.vel_ned_mps[1], w.speed_mps);
+      w.ordered_course_rad =
+          intercept_course(best.pos_ned_m[0] - w.north_m, best.pos_ned_m[1] - w.east_m,
+                           best.vel_ned_mps[0], best.vel_ned_mps[1], w.speed_mps);
       w.last_tgt_north_m = best.pos_ned_m[0];
       w.last_tgt_east_m = best.pos_ned_m[1];
       w.ordered_depth_m = std::clamp(-contact_up_m(best), s.min_depth_m, s.max_depth_m);
     } else if (w.phase == Phase::kHome) {
       // Lost (overran it, or it left the cone): re-attack, searching back toward where it was.
       w.has_target = false;
-      w.base_course_rad = wrap_2pi(std::atan2(w.last_tgt_east_m - w.east_m, w.last_tgt_north_m - w.north_m));
+      w.base_course_rad =
+          wrap_2pi(std::atan2(w.last_tgt_east_m - w.east_m, w.last_tgt_north_m - w.north_m));
       enter_phase(w, Phase::kSearch, t_ns);
     }
     if (w.phase == Phase::kSearch && s.search_period_s > 0) {
       const double ts = static_cast<double>(t_ns - w.t_phase_ns) * 1e-9;
       w.ordered_course_rad =
-          wrap_2pi(w.base_course_rad + s.search_half_angle_rad * std::sin(2.0 * kPi * ts / s.search_period_s));
+          wrap_2pi(w.base_course_rad +
+                   s.search_half_angle_rad * std::sin(2.0 * kPi * ts / s.search_period_s));
     }
   }
   const double prev_n = w.north_m, prev_e = w.east_m, prev_up = w.up_m;
@@ -609,7 +645,8 @@ void WeaponsComponent::step_torpedo(Weapon& w, double dt_s, int64_t t_ns) noexce
     enter_phase(w, Phase::kSearch, t_ns);
   }
   // The warhead arms at enable; within the lethal radius of a contact it detonates.
-  if (w.phase != Phase::kRunOut && fuse(w, prev_n, prev_e, prev_up, s.lethal_radius_m, t_ns)) return;
+  if (w.phase != Phase::kRunOut && fuse(w, prev_n, prev_e, prev_up, s.lethal_radius_m, t_ns))
+    return;
   if (w.run_m >= w.range_m) end_weapon(w, DetonationResult::kDud, nullptr, 0, t_ns);
 }
 
@@ -668,7 +705,8 @@ void WeaponsComponent::step_missile(Weapon& w, double dt_s, int64_t t_ns) noexce
       if (in_phase_s + dt_s >= s.booster_s) enter_phase(w, Phase::kTransition, t_ns);
       return;
     }
-    default: break;
+    default:
+      break;
   }
   // Transition, cruise, terminal: fly.
   if (w.phase == Phase::kTransition) {
@@ -678,7 +716,8 @@ void WeaponsComponent::step_missile(Weapon& w, double dt_s, int64_t t_ns) noexce
     if (in_phase_s >= s.transition_s) enter_phase(w, Phase::kCruise, t_ns);
   } else {
     want_speed = s.cruise_speed_mps;
-    want_up = w.phase == Phase::kTerminal && w.kind == WeaponKind::kHarpoon ? s.terminal_alt_m : s.cruise_alt_m;
+    want_up = w.phase == Phase::kTerminal && w.kind == WeaponKind::kHarpoon ? s.terminal_alt_m
+                                                                            : s.cruise_alt_m;
   }
   bool dive = false;
   double tgt_n = 0, tgt_e = 0, tgt_up = 0;
@@ -750,7 +789,8 @@ void WeaponsComponent::step_missile(Weapon& w, double dt_s, int64_t t_ns) noexce
     double f = 0;
     const double d = segment_distance(a, b, p, f);
     w.wp_best_m = std::min(w.wp_best_m, d);
-    const double ahead = (wp.north_m - w.north_m) * std::cos(w.heading_rad) + (wp.east_m - w.east_m) * std::sin(w.heading_rad);
+    const double ahead = (wp.north_m - w.north_m) * std::cos(w.heading_rad) +
+                         (wp.east_m - w.east_m) * std::sin(w.heading_rad);
     if (ahead < 0 && w.wp_best_m < 5000.0) {
       if (w.launch_index != 0xFFFF) {
         LaunchRecord& r = launches_[w.launch_index];
@@ -761,18 +801,22 @@ void WeaponsComponent::step_missile(Weapon& w, double dt_s, int64_t t_ns) noexce
       w.wp_best_m = 1e300;
     }
   }
-  if (w.kind == WeaponKind::kTomahawk && mission != nullptr && w.next_wp >= mission->waypoint_count) {
+  if (w.kind == WeaponKind::kTomahawk && mission != nullptr &&
+      w.next_wp >= mission->waypoint_count) {
     const double a[3] = {prev_n, prev_e, prev_up}, b[3] = {w.north_m, w.east_m, w.up_m};
     const double p[3] = {mission->target.north_m, mission->target.east_m, mission->target.alt_m};
     double f = 0;
     const double d = segment_distance(a, b, p, f);
     const bool passing = f < 1.0;  // the closest point lies inside this tick's segment
-    if (d <= s.lethal_radius_m || (w.phase == Phase::kTerminal && passing) || w.up_m <= mission->target.alt_m - 1.0) {
+    if (d <= s.lethal_radius_m || (w.phase == Phase::kTerminal && passing) ||
+        w.up_m <= mission->target.alt_m - 1.0) {
       w.north_m = a[0] + f * (b[0] - a[0]);
       w.east_m = a[1] + f * (b[1] - a[1]);
       w.up_m = a[2] + f * (b[2] - a[2]);
-      end_weapon(w, d <= s.lethal_radius_m ? DetonationResult::kDetonation : DetonationResult::kWaterImpact, nullptr,
-                 d, t_ns);
+      end_weapon(
+          w,
+          d <= s.lethal_radius_m ? DetonationResult::kDetonation : DetonationResult::kWaterImpact,
+          nullptr, d, t_ns);
       return;
     }
   }
@@ -784,12 +828,16 @@ void WeaponsComponent::step_missile(Weapon& w, double dt_s, int64_t t_ns) noexce
 }
 
 void WeaponsComponent::step_weapon(Weapon& w, double dt_s, int64_t t_ns) noexcept {
-  if (w.kind == WeaponKind::kTorpedo) step_torpedo(w, dt_s, t_ns);
-  else step_missile(w, dt_s, t_ns);
+  if (w.kind == WeaponKind::kTorpedo)
+    step_torpedo(w, dt_s, t_ns);
+  else
+    step_missile(w, dt_s, t_ns);
   if (w.active && net_ != nullptr && t_ns >= w.next_es_ns) {
-    const double iv = w.kind == WeaponKind::kTorpedo ? cfg_.torpedo.es_interval_s : missile_spec(cfg_, w.kind).es_interval_s;
+    const double iv = w.kind == WeaponKind::kTorpedo ? cfg_.torpedo.es_interval_s
+                                                     : missile_spec(cfg_, w.kind).es_interval_s;
     w.next_es_ns = t_ns + to_ns(iv);
-    const MunitionType& mt = w.kind == WeaponKind::kTorpedo ? cfg_.torpedo.munition : missile_spec(cfg_, w.kind).munition;
+    const MunitionType& mt = w.kind == WeaponKind::kTorpedo ? cfg_.torpedo.munition
+                                                            : missile_spec(cfg_, w.kind).munition;
     net_->weapon_state(mt, w.id, pose(w), false, t_ns);
   }
 }
@@ -845,7 +893,8 @@ void WeaponsComponent::fill_readout(int64_t t_ns) noexcept {
   r.fc_valid = fc_.valid ? 1 : 0;
   r.fc_in_range = fc_.in_range ? 1 : 0;
   r.damage = own_damage_;
-  r.alarms = (own_hits_ > 0 ? kAlarmOwnShipHit : 0u) | (t_ns < wire_alarm_until_ns_ ? kAlarmWireCut : 0u);
+  r.alarms =
+      (own_hits_ > 0 ? kAlarmOwnShipHit : 0u) | (t_ns < wire_alarm_until_ns_ ? kAlarmWireCut : 0u);
   r.stowed = stowed_;
   r.launched = static_cast<uint32_t>(launched_);
   r.in_flight = static_cast<uint32_t>(in_flight_);
@@ -860,7 +909,9 @@ void WeaponsComponent::fill_readout(int64_t t_ns) noexcept {
     TubeReadout& o = r.tubes[i];
     o.state = static_cast<uint8_t>(t.state);
     o.weapon = static_cast<uint8_t>(t.weapon);
-    o.remaining_s = t.until_ns > t_ns ? static_cast<float>(static_cast<double>(t.until_ns - t_ns) * 1e-9) : 0.0f;
+    o.remaining_s = t.until_ns > t_ns
+                        ? static_cast<float>(static_cast<double>(t.until_ns - t_ns) * 1e-9)
+                        : 0.0f;
   }
   r.solution_bearing_deg = solution_.bearing_rad * kRadToDeg;
   r.solution_range_m = solution_.range_m;

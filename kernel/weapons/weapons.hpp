@@ -66,17 +66,18 @@ enum class Phase : uint8_t {
 };
 inline constexpr size_t kPhaseCount = static_cast<size_t>(Phase::kCount);
 inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{
-    "none", "run_out", "search", "home", "eject", "broach", "booster", "transition", "cruise", "terminal"};
+    "none",   "run_out", "search",     "home",   "eject",
+    "broach", "booster", "transition", "cruise", "terminal"};
 
 struct Weapon {
   bool active = false;
   WeaponKind kind = WeaponKind::kNone;
   Phase phase = Phase::kNone;
-  uint8_t tube = 0;        // 1-based
-  bool wire = false;       // torpedo: guidance wire connected
+  uint8_t tube = 0;   // 1-based
+  bool wire = false;  // torpedo: guidance wire connected
   bool has_target = false;
-  uint8_t mission = 0;     // Tomahawk: mission index + 1
-  uint8_t next_wp = 0;     // Tomahawk: the waypoint flown to
+  uint8_t mission = 0;  // Tomahawk: mission index + 1
+  uint8_t next_wp = 0;  // Tomahawk: the waypoint flown to
   NetEntity id{};
   NetEntity target{};
   uint16_t event = 0;
@@ -87,7 +88,8 @@ struct Weapon {
   double base_course_rad = 0;  // torpedo search / Harpoon bearing
   double run_m = 0, range_m = 0;
   double start_north_m = 0, start_east_m = 0;
-  double last_tgt_north_m = 0, last_tgt_east_m = 0;  // torpedo: where the homed contact was last seen
+  double last_tgt_north_m = 0,
+         last_tgt_east_m = 0;  // torpedo: where the homed contact was last seen
   int64_t t_launch_ns = 0, t_phase_ns = 0, next_es_ns = 0;
   double wire_course_ctl = 0, wire_depth_ctl = 0;  // control values the wire last passed on
   double wp_best_m = 1e300;                        // closest approach to next_wp so far
@@ -113,7 +115,7 @@ struct LaunchRecord {
   uint8_t mission = 0;
   NetEntity id{};
   uint16_t event = 0;
-  double course_deg = 0;  // torpedo gyro course / Harpoon bearing
+  double course_deg = 0;                          // torpedo gyro course / Harpoon bearing
   std::array<int64_t, kPhaseCount> phase_t_ns{};  // start of each phase, -1 never reached
   std::array<double, kMaxWaypoints> wp_miss_m{};  // Tomahawk: closest approach per waypoint
   uint8_t wp_reached = 0;
@@ -126,7 +128,8 @@ class WeaponsComponent final : public Component {
   // Configure phase. `contacts`, `damage`, `net`, `sensors`, `crew` may be null.
   WeaponsComponent(const WeaponsConfig& cfg, const ControlState& controls, const OwnShip& own,
                    const ContactList* contacts, ContactDamage* damage, WeaponsNet* net,
-                   const sensors::SensorsComponent* sensors, const crew::Arbiter* crew, Rejections& rejections);
+                   const sensors::SensorsComponent* sensors, const crew::Arbiter* crew,
+                   Rejections& rejections);
 
   [[nodiscard]] std::string_view name() const noexcept override { return "weapons"; }
   void step(const TickContext& ctx) noexcept override;
@@ -135,13 +138,17 @@ class WeaponsComponent final : public Component {
 
   [[nodiscard]] const WeaponsReadout& readout() const noexcept { return readout_; }
   [[nodiscard]] const WeaponsConfig& config() const noexcept { return cfg_; }
-  [[nodiscard]] TubeState tube_state(size_t tube_1) const noexcept { return tubes_[tube_1 - 1].state; }
+  [[nodiscard]] TubeState tube_state(size_t tube_1) const noexcept {
+    return tubes_[tube_1 - 1].state;
+  }
   [[nodiscard]] const TargetSolution& solution() const noexcept { return solution_; }
   [[nodiscard]] const FireControl& fire_control() const noexcept { return fc_; }
   [[nodiscard]] const std::array<Weapon, kPoolSize>& pool() const noexcept { return pool_; }
   [[nodiscard]] size_t in_flight() const noexcept { return in_flight_; }
   [[nodiscard]] uint64_t launched() const noexcept { return launched_; }
-  [[nodiscard]] uint64_t refusals(Refusal r) const noexcept { return refused_[static_cast<size_t>(r)]; }
+  [[nodiscard]] uint64_t refusals(Refusal r) const noexcept {
+    return refused_[static_cast<size_t>(r)];
+  }
   [[nodiscard]] size_t detonation_count() const noexcept { return det_count_; }
   [[nodiscard]] const DetonationRecord& detonation(size_t i) const noexcept { return dets_[i]; }
   [[nodiscard]] size_t launch_count() const noexcept { return launch_count_; }
@@ -151,8 +158,8 @@ class WeaponsComponent final : public Component {
   [[nodiscard]] uint64_t wires_cut() const noexcept { return wires_cut_; }
 
   // Tests and the bench: launch a weapon directly (no tube), as a tube would.
-  bool launch_free(WeaponKind kind, double course_rad, double depth_m, double speed_mps, uint8_t mission,
-                   const TickContext& ctx) noexcept;
+  bool launch_free(WeaponKind kind, double course_rad, double depth_m, double speed_mps,
+                   uint8_t mission, const TickContext& ctx) noexcept;
 
  private:
   struct Tube {
@@ -166,20 +173,23 @@ class WeaponsComponent final : public Component {
   void take_solutions(const TickContext& ctx, int64_t t_ns) noexcept;
   void fire_orders(const TickContext& ctx, int64_t t_ns) noexcept;
   bool check_launch(WeaponKind kind, uint8_t tube, uint64_t tick) noexcept;
-  bool launch(WeaponKind kind, uint8_t tube, double course_rad, double depth_m, double speed_mps, uint8_t mission,
-              int64_t t_ns) noexcept;
+  bool launch(WeaponKind kind, uint8_t tube, double course_rad, double depth_m, double speed_mps,
+              uint8_t mission, int64_t t_ns) noexcept;
   void step_weapon(Weapon& w, double dt_s, int64_t t_ns) noexcept;
   void step_torpedo(Weapon& w, double dt_s, int64_t t_ns) noexcept;
   void step_missile(Weapon& w, double dt_s, int64_t t_ns) noexcept;
   void enter_phase(Weapon& w, Phase p, int64_t t_ns) noexcept;
   // Fuse: the nearest live contact within `radius_m` of the segment flown this tick.
-  bool fuse(Weapon& w, double prev_n, double prev_e, double prev_up, double radius_m, int64_t t_ns) noexcept;
-  void end_weapon(Weapon& w, DetonationResult r, const Contact* hit, double miss_m, int64_t t_ns) noexcept;
+  bool fuse(Weapon& w, double prev_n, double prev_e, double prev_up, double radius_m,
+            int64_t t_ns) noexcept;
+  void end_weapon(Weapon& w, DetonationResult r, const Contact* hit, double miss_m,
+                  int64_t t_ns) noexcept;
   [[nodiscard]] WeaponPose pose(const Weapon& w) const noexcept;
   [[nodiscard]] double torpedo_speed(double ordered_mps, double* range_m) const noexcept;
   void remote_detonations_in(int64_t t_ns, uint64_t tick) noexcept;
   void fill_readout(int64_t t_ns) noexcept;
-  [[nodiscard]] NetEntity nearest_contact_to(double north_m, double east_m, double within_m) const noexcept;
+  [[nodiscard]] NetEntity nearest_contact_to(double north_m, double east_m,
+                                             double within_m) const noexcept;
 
   WeaponsConfig cfg_;
   const ControlState& controls_;

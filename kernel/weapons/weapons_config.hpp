@@ -11,7 +11,7 @@
 namespace keel::kernel::weapons {
 
 inline constexpr size_t kMaxTubes = 8;
-inline constexpr size_t kPoolSize = 64;       // weapons in flight at once (issue: >= 32)
+inline constexpr size_t kPoolSize = 64;  // weapons in flight at once (issue: >= 32)
 inline constexpr size_t kMaxSpeedSettings = 4;
 inline constexpr size_t kMaxMissions = 8;
 inline constexpr size_t kMaxWaypoints = 32;
@@ -36,20 +36,20 @@ struct SpeedSetting {
 struct TorpedoSpec {
   std::array<SpeedSetting, kMaxSpeedSettings> speeds{};
   size_t speed_count = 0;
-  double max_depth_m = 0;           // depth limit of the weapon (ordered depth clamped to it)
+  double max_depth_m = 0;  // depth limit of the weapon (ordered depth clamped to it)
   double min_depth_m = 0;
   double turn_rate_rps = 0;
   double depth_rate_mps = 0;
-  double enable_m = 0;              // run to enable
+  double enable_m = 0;  // run to enable
   double seeker_half_angle_rad = 0;
   double acquisition_m = 0;
-  double search_half_angle_rad = 0; // snake search after enable: +- this about the gyro course
+  double search_half_angle_rad = 0;  // snake search after enable: +- this about the gyro course
   double search_period_s = 0;
   double wire_length_m = 0;
   double wire_own_turn_rate_rps = 0;  // own ship turning faster parts the wire
   double wire_own_speed_mps = 0;      // own ship faster than this parts the wire
   double lethal_radius_m = 0;
-  double launch_max_depth_m = 0;      // tube launch limits
+  double launch_max_depth_m = 0;  // tube launch limits
   double launch_max_speed_mps = 0;
   double es_interval_s = 1.0;
   MunitionType munition;
@@ -59,20 +59,20 @@ struct TorpedoSpec {
 struct MissileSpec {
   double launch_max_depth_m = 0, launch_min_depth_m = 0;
   double launch_max_speed_mps = 0;
-  double capsule_rise_mps = 0;     // eject and rise to the surface in the capsule
-  double broach_s = 0;             // capsule broaches, nose cap off, motor lights
-  double booster_s = 0;            // booster burn: climb
+  double capsule_rise_mps = 0;  // eject and rise to the surface in the capsule
+  double broach_s = 0;          // capsule broaches, nose cap off, motor lights
+  double booster_s = 0;         // booster burn: climb
   double booster_climb_mps = 0;
-  double booster_speed_mps = 0;    // speed at booster burn-out
-  double transition_s = 0;         // wings and inlet out, sustainer starts, descent
+  double booster_speed_mps = 0;  // speed at booster burn-out
+  double transition_s = 0;       // wings and inlet out, sustainer starts, descent
   double cruise_speed_mps = 0;
   double cruise_alt_m = 0;
-  double terminal_m = 0;           // terminal phase from this distance to the target
+  double terminal_m = 0;  // terminal phase from this distance to the target
   double terminal_alt_m = 0;
   double turn_rate_rps = 0;
   double climb_rate_mps = 0;
   double range_m = 0;
-  double seeker_enable_m = 0;      // Harpoon: distance from launch at which the seeker enables
+  double seeker_enable_m = 0;  // Harpoon: distance from launch at which the seeker enables
   double seeker_half_angle_rad = 0;
   double seeker_range_m = 0;
   double lethal_radius_m = 0;
@@ -97,7 +97,7 @@ struct Mission {
 // The vehicle file's [weapons].
 struct LoadOut {
   size_t tubes = 4;
-  std::array<uint16_t, kWeaponKinds> stowed{};   // by WeaponKind
+  std::array<uint16_t, kWeaponKinds> stowed{};    // by WeaponKind
   std::array<WeaponKind, kMaxTubes> preloaded{};  // tube i loaded at start
   double reload_s = 0;
   double flood_s = 0;

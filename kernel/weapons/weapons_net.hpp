@@ -26,7 +26,7 @@ struct WeaponPose {
 enum class DetonationResult : uint8_t {
   kEntityImpact = 1,
   kDetonation = 5,
-  kDud = 6,          // none or no detonation
+  kDud = 6,  // none or no detonation
   kWaterImpact = 24,
 };
 
@@ -42,13 +42,14 @@ class WeaponsNet {
   // The own simulation's site and application (weapon entity ids use them).
   [[nodiscard]] virtual NetEntity own_id() const noexcept = 0;
   // A Fire PDU; returns its event number.
-  virtual uint16_t fire(const MunitionType& m, NetEntity munition, NetEntity target, const WeaponPose& at,
-                        double range_m, int64_t t_ns) noexcept = 0;
+  virtual uint16_t fire(const MunitionType& m, NetEntity munition, NetEntity target,
+                        const WeaponPose& at, double range_m, int64_t t_ns) noexcept = 0;
   // An Entity State PDU for a weapon in flight (appearance 0; destroyed = true at its end).
-  virtual void weapon_state(const MunitionType& m, NetEntity munition, const WeaponPose& at, bool destroyed,
-                            int64_t t_ns) noexcept = 0;
-  virtual void detonation(const MunitionType& m, NetEntity munition, NetEntity target, uint16_t event,
-                          const WeaponPose& at, DetonationResult result, int64_t t_ns) noexcept = 0;
+  virtual void weapon_state(const MunitionType& m, NetEntity munition, const WeaponPose& at,
+                            bool destroyed, int64_t t_ns) noexcept = 0;
+  virtual void detonation(const MunitionType& m, NetEntity munition, NetEntity target,
+                          uint16_t event, const WeaponPose& at, DetonationResult result,
+                          int64_t t_ns) noexcept = 0;
   // The own ship's damage (DIS appearance damage: 0 none .. 3 destroyed), sent in its Entity State.
   virtual void own_damage(uint8_t level) noexcept = 0;
   // Detonations from other simulations received this tick.

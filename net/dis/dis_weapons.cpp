@@ -29,7 +29,8 @@ dynamics::Vec3 DisWeapons::ecef_of(double north_m, double east_m, double up_m) c
   return origin_.ecef_from_ned(dynamics::Vec3(north_m, east_m, -up_m + drop));
 }
 
-void DisWeapons::frame_of(const dynamics::Vec3& ecef, double& north_m, double& east_m, double& up_m) const noexcept {
+void DisWeapons::frame_of(const dynamics::Vec3& ecef, double& north_m, double& east_m,
+                          double& up_m) const noexcept {
   const dynamics::Vec3 ned = origin_.ned_from_ecef(ecef);
   north_m = ned.x();
   east_m = ned.y();
@@ -48,16 +49,16 @@ uint16_t DisWeapons::fire(const w::MunitionType& m, w::NetEntity munition, w::Ne
   f.munition = id_of(munition);
   f.descriptor = descriptor_of(m);
   f.location_ecef_m = to_d(ecef_of(at.north_m, at.east_m, at.up_m));
-  f.velocity_ecef_mps =
-      to_f(origin_.vec_ecef_from_ned(dynamics::Vec3(at.vel_north_mps, at.vel_east_mps, -at.vel_up_mps)));
+  f.velocity_ecef_mps = to_f(
+      origin_.vec_ecef_from_ned(dynamics::Vec3(at.vel_north_mps, at.vel_east_mps, -at.vel_up_mps)));
   f.range_m = static_cast<float>(range_m);
   EventId e;
   dis_.send_fire_at(f, t_ns, e);
   return e.event;
 }
 
-void DisWeapons::weapon_state(const w::MunitionType& m, w::NetEntity munition, const w::WeaponPose& at,
-                              bool destroyed, int64_t t_ns) noexcept {
+void DisWeapons::weapon_state(const w::MunitionType& m, w::NetEntity munition,
+                              const w::WeaponPose& at, bool destroyed, int64_t t_ns) noexcept {
   EntityState& es = es_;
   es = EntityState{};
   es.id = id_of(munition);
@@ -70,16 +71,19 @@ void DisWeapons::weapon_state(const w::MunitionType& m, w::NetEntity munition, c
   es.velocity_mps = to_f(origin_.vec_ecef_from_ned(v_ned));
   // Orientation relative to ECEF at the weapon's own latitude and longitude.
   const dynamics::Geodetic g = dynamics::ecef_to_geodetic(pos);
-  const dynamics::Euler e = dynamics::dis_euler_from_ned(g.lat_rad, g.lon_rad, {0.0, at.pitch_rad, at.heading_rad});
-  es.orientation = {static_cast<float>(e.heading_rad), static_cast<float>(e.pitch_rad), static_cast<float>(e.roll_rad)};
+  const dynamics::Euler e =
+      dynamics::dis_euler_from_ned(g.lat_rad, g.lon_rad, {0.0, at.pitch_rad, at.heading_rad});
+  es.orientation = {static_cast<float>(e.heading_rad), static_cast<float>(e.pitch_rad),
+                    static_cast<float>(e.roll_rad)};
   es.appearance = destroyed ? (3u << 3) : 0u;  // general appearance: damage destroyed at its end
   es.dr.algorithm = 2;                         // DRM(F,P,W): constant velocity, world axes
   es.marking.set(m.domain == 7 ? "TORPEDO" : "MISSILE");
   dis_.send_entity_state(es, t_ns);
 }
 
-void DisWeapons::detonation(const w::MunitionType& m, w::NetEntity munition, w::NetEntity target, uint16_t event,
-                            const w::WeaponPose& at, w::DetonationResult result, int64_t t_ns) noexcept {
+void DisWeapons::detonation(const w::MunitionType& m, w::NetEntity munition, w::NetEntity target,
+                            uint16_t event, const w::WeaponPose& at, w::DetonationResult result,
+                            int64_t t_ns) noexcept {
   DetonationRequest d;
   const EntityId me = dis_.config().id;
   d.event = {me.site, me.application, event};
@@ -87,8 +91,8 @@ void DisWeapons::detonation(const w::MunitionType& m, w::NetEntity munition, w::
   d.munition = id_of(munition);
   d.descriptor = descriptor_of(m);
   d.location_ecef_m = to_d(ecef_of(at.north_m, at.east_m, at.up_m));
-  d.velocity_ecef_mps =
-      to_f(origin_.vec_ecef_from_ned(dynamics::Vec3(at.vel_north_mps, at.vel_east_mps, -at.vel_up_mps)));
+  d.velocity_ecef_mps = to_f(
+      origin_.vec_ecef_from_ned(dynamics::Vec3(at.vel_north_mps, at.vel_east_mps, -at.vel_up_mps)));
   d.result = static_cast<DetonationResult>(static_cast<uint8_t>(result));
   dis_.send_detonation_at(d, t_ns);
 }
@@ -97,8 +101,8 @@ bool DisWeapons::remote_detonation(size_t i, w::RemoteDetonation& out) const noe
   if (i >= dis_.remote_detonation_count()) return false;
   const auto& r = dis_.remote_detonation(i);
   out.firing = {r.firing.site, r.firing.application, r.firing.entity};
-  frame_of(dynamics::Vec3(r.location_ecef_m.x, r.location_ecef_m.y, r.location_ecef_m.z), out.north_m, out.east_m,
-           out.up_m);
+  frame_of(dynamics::Vec3(r.location_ecef_m.x, r.location_ecef_m.y, r.location_ecef_m.z),
+           out.north_m, out.east_m, out.up_m);
   out.result = r.result;
   return true;
 }

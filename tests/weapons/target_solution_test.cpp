@@ -35,7 +35,8 @@ TEST(TargetSolution, LeadEqualsClosedFormOverAobAndTargetSpeed) {
     for (int aob = 0; aob <= 180; ++aob) {
       for (int vt = 0; vt <= 30; ++vt) {
         const TargetSolution s = solution(5000, 37.0, aob, vt);
-        const FireControl fc = compute_fire_control(s, 0, 0, 0, 10.0 * kDeg, 0.0, v_torp_kn * kKn, 1e9);
+        const FireControl fc =
+            compute_fire_control(s, 0, 0, 0, 10.0 * kDeg, 0.0, v_torp_kn * kKn, 1e9);
         CHECK(fc.valid);
         DOUBLES_EQUAL(static_cast<double>(aob), fc.aob_rad / kDeg, 1e-9);
         const double want = closed_form_lead_rad(aob * kDeg, vt * kKn, v_torp_kn * kKn);
@@ -49,14 +50,17 @@ TEST(TargetSolution, LeadEqualsClosedFormOverAobAndTargetSpeed) {
       }
     }
   }
-  std::printf("\nTDC lead vs closed form: %d cases (AOB 0..180 deg, 0..30 kn, 40/55 kn torpedo), worst %.3g deg at AOB %.0f, %.0f kn\n",
-              cases, worst, worst_aob, worst_v);
+  std::printf(
+      "\nTDC lead vs closed form: %d cases (AOB 0..180 deg, 0..30 kn, 40/55 kn torpedo), worst "
+      "%.3g deg at AOB %.0f, %.0f kn\n",
+      cases, worst, worst_aob, worst_v);
   CHECK(worst < 0.1);
   CHECK(worst < 1e-9);  // the exact collision triangle: rounding only
 }
 
 TEST(TargetSolution, PortAobLeadsToPort) {
-  const FireControl fc = compute_fire_control(solution(4000, 0, -60, 15), 0, 0, 0, 0, 0, 55 * kKn, 1e9);
+  const FireControl fc =
+      compute_fire_control(solution(4000, 0, -60, 15), 0, 0, 0, 0, 0, 55 * kKn, 1e9);
   CHECK(fc.valid);
   CHECK(fc.lead_rad < 0);  // the target shows its port side: it crosses right to left
   DOUBLES_EQUAL(closed_form_lead_rad(-60 * kDeg, 15 * kKn, 55 * kKn), fc.lead_rad, 1e-12);
@@ -95,11 +99,13 @@ TEST(TargetSolution, AdvancesTheTargetFromTheSolutionTime) {
 
 TEST(TargetSolution, NoInterceptAndOutOfRange) {
   // A target running away faster than the torpedo: no intercept.
-  const FireControl away = compute_fire_control(solution(5000, 0, 180, 30), 0, 0, 0, 0, 0, 25 * kKn, 1e9);
+  const FireControl away =
+      compute_fire_control(solution(5000, 0, 180, 30), 0, 0, 0, 0, 0, 25 * kKn, 1e9);
   CHECK_FALSE(away.valid);
   CHECK_FALSE(away.in_range);
   // An intercept beyond the weapon's run at that speed.
-  const FireControl far = compute_fire_control(solution(45000, 0, 0, 5), 0, 0, 0, 0, 0, 55 * kKn, 38000);
+  const FireControl far =
+      compute_fire_control(solution(45000, 0, 0, 5), 0, 0, 0, 0, 0, 55 * kKn, 38000);
   CHECK(far.valid);
   CHECK_FALSE(far.in_range);
   const FireControl none = compute_fire_control(TargetSolution{}, 0, 0, 0, 0, 0, 55 * kKn, 38000);

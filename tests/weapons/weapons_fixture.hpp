@@ -45,11 +45,15 @@ inline WeaponsConfig shipped_config() {
     CHECK(vf->has_weapons);
     c.load = vf->weapons;
   }
-  CHECK(keel::config::load_torpedo_file(file_text("config/weapons/heavyweight-torpedo.toml"), "t.toml", diag, c.torpedo));
-  CHECK(keel::config::load_missile_file(file_text("config/weapons/harpoon.toml"), "h.toml", diag, c.harpoon, true));
-  CHECK(keel::config::load_missile_file(file_text("config/weapons/tomahawk.toml"), "k.toml", diag, c.tomahawk, false));
+  CHECK(keel::config::load_torpedo_file(file_text("config/weapons/heavyweight-torpedo.toml"),
+                                        "t.toml", diag, c.torpedo));
+  CHECK(keel::config::load_missile_file(file_text("config/weapons/harpoon.toml"), "h.toml", diag,
+                                        c.harpoon, true));
+  CHECK(keel::config::load_missile_file(file_text("config/weapons/tomahawk.toml"), "k.toml", diag,
+                                        c.tomahawk, false));
   const keel::dynamics::NedOrigin origin(36.9 * kDeg, -75.0 * kDeg);
-  CHECK(keel::config::load_mission_file(file_text("config/missions/strike-1.toml"), "m.toml", diag, origin, c.missions[0]));
+  CHECK(keel::config::load_mission_file(file_text("config/missions/strike-1.toml"), "m.toml", diag,
+                                        origin, c.missions[0]));
   c.missions[0].number = 1;
   c.mission_count = 1;
   if (!diag.ok()) std::printf("\n%s\n", diag.text().c_str());
@@ -76,8 +80,8 @@ class FakeContacts final : public ContactList, public ContactDamage {
     }
     ++destroyed_calls;
   }
-  Contact& add(uint16_t entity, bool surface, double north_m, double east_m, double course_deg, double speed_kn,
-               double depth_m = 0) {
+  Contact& add(uint16_t entity, bool surface, double north_m, double east_m, double course_deg,
+               double speed_kn, double depth_m = 0) {
     Contact& k = c[n++];
     k = Contact{};
     k.site = 1;
@@ -87,7 +91,8 @@ class FakeContacts final : public ContactList, public ContactDamage {
     k.domain = surface ? 3 : 4;
     depth[n - 1] = depth_m;
     k.pos_ned_m = {north_m, east_m, down_of(north_m, east_m, depth_m)};
-    k.vel_ned_mps = {speed_kn * kKn * std::cos(course_deg * kDeg), speed_kn * kKn * std::sin(course_deg * kDeg), 0};
+    k.vel_ned_mps = {speed_kn * kKn * std::cos(course_deg * kDeg),
+                     speed_kn * kKn * std::sin(course_deg * kDeg), 0};
     k.marking = {'T', 'G', 'T', '\0'};
     return k;
   }
@@ -111,18 +116,20 @@ class FakeContacts final : public ContactList, public ContactDamage {
 class RecordingNet final : public WeaponsNet {
  public:
   [[nodiscard]] NetEntity own_id() const noexcept override { return {1, 3101, 1}; }
-  uint16_t fire(const MunitionType& m, NetEntity, NetEntity target, const WeaponPose&, double, int64_t) noexcept override {
+  uint16_t fire(const MunitionType& m, NetEntity, NetEntity target, const WeaponPose&, double,
+                int64_t) noexcept override {
     ++fires;
     last_munition = m;
     last_target = target;
     return ++event;
   }
-  void weapon_state(const MunitionType&, NetEntity, const WeaponPose&, bool destroyed, int64_t) noexcept override {
+  void weapon_state(const MunitionType&, NetEntity, const WeaponPose&, bool destroyed,
+                    int64_t) noexcept override {
     ++states;
     if (destroyed) ++final_states;
   }
-  void detonation(const MunitionType&, NetEntity, NetEntity target, uint16_t ev, const WeaponPose&, DetonationResult r,
-                  int64_t) noexcept override {
+  void detonation(const MunitionType&, NetEntity, NetEntity target, uint16_t ev, const WeaponPose&,
+                  DetonationResult r, int64_t) noexcept override {
     ++detonations;
     last_result = r;
     last_det_target = target;
@@ -145,11 +152,13 @@ class RecordingNet final : public WeaponsNet {
 };
 
 struct Rig {
-  explicit Rig(WeaponsConfig c = shipped_config(), double rate_hz = 10.0) : cfg(c), dt_s(1.0 / rate_hz) {
+  explicit Rig(WeaponsConfig c = shipped_config(), double rate_hz = 10.0)
+      : cfg(c), dt_s(1.0 / rate_hz) {
     own.pos_ned_m = {0, 0, 30};
     own.heading_rad = 0;
     own.speed_mps = 2.5;
-    w = std::make_unique<WeaponsComponent>(cfg, ctl, own, &contacts, &contacts, &net, nullptr, nullptr, rej);
+    w = std::make_unique<WeaponsComponent>(cfg, ctl, own, &contacts, &contacts, &net, nullptr,
+                                           nullptr, rej);
   }
   TickContext ctx() const {
     TickContext c;

@@ -13,7 +13,8 @@ using namespace weapons_test;
 
 namespace {
 // Solution by order from the own ship now, and aim on the TDC.
-void enter_solution(Rig& r, double bearing_deg, double range_m, double course_deg, double speed_kn) {
+void enter_solution(Rig& r, double bearing_deg, double range_m, double course_deg,
+                    double speed_kn) {
   r.ctl.set(Field::kTdcBearingDeg, bearing_deg);
   r.ctl.set(Field::kTdcRangeM, range_m);
   r.ctl.set(Field::kTdcCourseDeg, course_deg);
@@ -203,38 +204,47 @@ TEST(WeaponsTorpedo, PerfectSolutionHitsEveryTime) {
       Rig r;
       const double bearing = 20.0, range = 5000.0;
       const double course = std::fmod(bearing + 180.0 - aob + 360.0, 360.0);
-      r.contacts.add(7, true, range * std::cos(bearing * kDeg), range * std::sin(bearing * kDeg), course, vt);
+      r.contacts.add(7, true, range * std::cos(bearing * kDeg), range * std::sin(bearing * kDeg),
+                     course, vt);
       r.ready_tube(1);
       // The contact kept running while the tube was readied: the attack centre's solution now.
       const Contact& c = r.contacts.c[0];
       const double b = std::atan2(c.pos_ned_m[1], c.pos_ned_m[0]) / kDeg;
-      enter_solution(r, std::fmod(b + 360.0, 360.0), std::hypot(c.pos_ned_m[0], c.pos_ned_m[1]), course, vt);
+      enter_solution(r, std::fmod(b + 360.0, 360.0), std::hypot(c.pos_ned_m[0], c.pos_ned_m[1]),
+                     course, vt);
       r.ctl.set(Field::kTorpedoAim, 1);
       r.ctl.set(Field::kTorpedoSpeedKn, 55);
       r.ctl.set(Field::kTorpedoDepthM, 10);
       r.press(Field::kTorpedoFire);
       ++shots;
       if (r.w->in_flight() != 1) {
-        std::printf("\nAOB %d, %d kn: not fired (refusal %u)\n", aob, vt, r.w->readout().last_refusal);
+        std::printf("\nAOB %d, %d kn: not fired (refusal %u)\n", aob, vt,
+                    r.w->readout().last_refusal);
         continue;
       }
       run_until_done(r, 1200);
-      const bool hit = r.w->detonation_count() == 1 && r.w->detonation(0).result == DetonationResult::kEntityImpact;
+      const bool hit = r.w->detonation_count() == 1 &&
+                       r.w->detonation(0).result == DetonationResult::kEntityImpact;
       if (hit) {
         ++hits;
         worst_miss = std::max(worst_miss, r.w->detonation(0).miss_m);
         CHECK(r.contacts.c[0].destroyed);
       } else {
         const auto& l = r.w->launch(0);
-        std::printf("\nAOB %d, %d kn: missed (%zu detonations, result %d, t %.1f s; search %.1f home %.1f)\n", aob, vt,
-                    r.w->detonation_count(), r.w->detonation_count() ? static_cast<int>(r.w->detonation(0).result) : -1,
-                    r.w->detonation_count() ? static_cast<double>(r.w->detonation(0).t_ns - l.t_ns) * 1e-9 : -1.0,
-                    static_cast<double>(l.phase_t_ns[static_cast<size_t>(Phase::kSearch)] - l.t_ns) * 1e-9,
-                    static_cast<double>(l.phase_t_ns[static_cast<size_t>(Phase::kHome)] - l.t_ns) * 1e-9);
+        std::printf(
+            "\nAOB %d, %d kn: missed (%zu detonations, result %d, t %.1f s; search %.1f home "
+            "%.1f)\n",
+            aob, vt, r.w->detonation_count(),
+            r.w->detonation_count() ? static_cast<int>(r.w->detonation(0).result) : -1,
+            r.w->detonation_count() ? static_cast<double>(r.w->detonation(0).t_ns - l.t_ns) * 1e-9
+                                    : -1.0,
+            static_cast<double>(l.phase_t_ns[static_cast<size_t>(Phase::kSearch)] - l.t_ns) * 1e-9,
+            static_cast<double>(l.phase_t_ns[static_cast<size_t>(Phase::kHome)] - l.t_ns) * 1e-9);
       }
     }
   }
-  std::printf("\nperfect solution: %d/%d hits, worst miss %.2f m (lethal radius 10 m)\n", hits, shots, worst_miss);
+  std::printf("\nperfect solution: %d/%d hits, worst miss %.2f m (lethal radius 10 m)\n", hits,
+              shots, worst_miss);
   LONGS_EQUAL(shots, hits);
   LONGS_EQUAL(56, shots);
 }
@@ -251,7 +261,8 @@ TEST(WeaponsTorpedo, DudAtTheEndOfItsRun) {
   LONGS_EQUAL(1, r.net.detonations);
   CHECK(r.net.last_result == DetonationResult::kDud);
   // About 38 km at 55 kn: 1,343 s.
-  DOUBLES_EQUAL(38000.0 / (55 * kKn), static_cast<double>(r.w->detonation(0).t_ns - r.w->launch(0).t_ns) * 1e-9, 1.0);
+  DOUBLES_EQUAL(38000.0 / (55 * kKn),
+                static_cast<double>(r.w->detonation(0).t_ns - r.w->launch(0).t_ns) * 1e-9, 1.0);
   CHECK(r.net.states > 1000);  // an Entity State a second
   LONGS_EQUAL(1, r.net.final_states);
 }
@@ -265,7 +276,8 @@ TEST(WeaponsTorpedo, WireSteersUntilItParts) {
   r.ctl.set(Field::kTorpedoCourseDeg, 90);  // the Weapons Officer steers by wire
   r.run_s(20);
   const Weapon* t = nullptr;
-  for (const auto& w : r.w->pool()) if (w.active) t = &w;
+  for (const auto& w : r.w->pool())
+    if (w.active) t = &w;
   CHECK(t != nullptr);
   DOUBLES_EQUAL(90.0, t->heading_rad / kDeg, 0.5);
   CHECK(t->wire);
@@ -285,9 +297,9 @@ TEST_GROUP(WeaponsMissiles){};
 TEST(WeaponsMissiles, HarpoonFliesTheBearingAndHitsTheNearestSurfaceContact) {
   Rig r;
   r.own.speed_mps = 2.0;
-  r.contacts.add(1, true, 40000, 3000, 270, 10);    // near the bearing
-  r.contacts.add(2, true, 60000, 0, 0, 10);         // farther, on the bearing
-  r.contacts.add(3, false, 30000, 0, 0, 5, 100);    // a submarine: not the Harpoon's
+  r.contacts.add(1, true, 40000, 3000, 270, 10);  // near the bearing
+  r.contacts.add(2, true, 60000, 0, 0, 10);       // farther, on the bearing
+  r.contacts.add(3, false, 30000, 0, 0, 5, 100);  // a submarine: not the Harpoon's
   r.ctl.set(Field::kTube, 3);
   r.ctl.set(Field::kLoadWeapon, 1);
   r.press(Field::kTubeLoad);
@@ -301,7 +313,8 @@ TEST(WeaponsMissiles, HarpoonFliesTheBearingAndHitsTheNearestSurfaceContact) {
   CHECK(r.w->detonation(0).result == DetonationResult::kEntityImpact);
   UNSIGNED_LONGS_EQUAL(1, r.w->detonation(0).target.entity);
   const LaunchRecord& l = r.w->launch(0);
-  for (Phase p : {Phase::kEject, Phase::kBroach, Phase::kBooster, Phase::kTransition, Phase::kCruise, Phase::kTerminal}) {
+  for (Phase p : {Phase::kEject, Phase::kBroach, Phase::kBooster, Phase::kTransition,
+                  Phase::kCruise, Phase::kTerminal}) {
     CHECK(l.phase_t_ns[static_cast<size_t>(p)] >= 0);
   }
   CHECK(r.net.last_munition.domain == 6 && r.net.last_munition.category == 1);
@@ -320,12 +333,13 @@ TEST(WeaponsMissiles, TomahawkFliesEveryWaypointAndStrikesTheTarget) {
   UNSIGNED_LONGS_EQUAL(m.waypoint_count, l.wp_reached);
   double worst = 0;
   for (size_t i = 0; i < m.waypoint_count; ++i) worst = std::max(worst, l.wp_miss_m[i]);
-  std::printf("\nTomahawk: %zu waypoints, worst miss %.2f m; target miss %.2f m; flight %.1f s\n", m.waypoint_count,
-              worst, d.miss_m, static_cast<double>(d.t_ns - l.t_ns) * 1e-9);
+  std::printf("\nTomahawk: %zu waypoints, worst miss %.2f m; target miss %.2f m; flight %.1f s\n",
+              m.waypoint_count, worst, d.miss_m, static_cast<double>(d.t_ns - l.t_ns) * 1e-9);
   CHECK(worst <= 50.0);
   CHECK(d.result == DetonationResult::kDetonation);
   CHECK(d.miss_m <= 10.0);
-  for (size_t p = static_cast<size_t>(Phase::kEject); p <= static_cast<size_t>(Phase::kTerminal); ++p) {
+  for (size_t p = static_cast<size_t>(Phase::kEject); p <= static_cast<size_t>(Phase::kTerminal);
+       ++p) {
     CHECK(l.phase_t_ns[p] >= 0);
     if (p > static_cast<size_t>(Phase::kEject)) CHECK(l.phase_t_ns[p] >= l.phase_t_ns[p - 1]);
   }
@@ -357,12 +371,14 @@ TEST(WeaponsNetwork, FirePduNamesTheTdcTarget) {
   r.contacts.add(9, true, 4000, 0, 90, 10);
   r.ready_tube(1);
   const Contact& c = r.contacts.c[0];
-  enter_solution(r, std::atan2(c.pos_ned_m[1], c.pos_ned_m[0]) / kDeg, std::hypot(c.pos_ned_m[0], c.pos_ned_m[1]), 90, 10);
+  enter_solution(r, std::atan2(c.pos_ned_m[1], c.pos_ned_m[0]) / kDeg,
+                 std::hypot(c.pos_ned_m[0], c.pos_ned_m[1]), 90, 10);
   r.ctl.set(Field::kTorpedoAim, 1);
   r.press(Field::kTorpedoFire);
   LONGS_EQUAL(1, r.net.fires);
   UNSIGNED_LONGS_EQUAL(9, r.net.last_target.entity);
-  CHECK(r.net.last_munition.domain == 7 && r.net.last_munition.category == 1 && r.net.last_munition.subcategory == 10);
+  CHECK(r.net.last_munition.domain == 7 && r.net.last_munition.category == 1 &&
+        r.net.last_munition.subcategory == 10);
   run_until_done(r, 600);
   UNSIGNED_LONGS_EQUAL(9, r.net.last_det_target.entity);
   LONGS_EQUAL(1, r.net.last_event);  // the Detonation carries the Fire's event
@@ -374,10 +390,13 @@ TEST_GROUP(WeaponsContract){};
 TEST(WeaponsContract, ThirtyTwoInFlightNoAllocationDeterministic) {
   auto run = [](uint64_t& allocs, uint64_t& hash) {
     Rig r(shipped_config(), 50.0);
-    for (int i = 0; i < 16; ++i) r.contacts.add(static_cast<uint16_t>(i + 1), i % 2 == 0, 3000.0 + 500.0 * i, -4000.0 + 600.0 * i, 45.0 * i, 10);
+    for (int i = 0; i < 16; ++i)
+      r.contacts.add(static_cast<uint16_t>(i + 1), i % 2 == 0, 3000.0 + 500.0 * i,
+                     -4000.0 + 600.0 * i, 45.0 * i, 10);
     const keel::alloc::Counts before = keel::alloc::this_thread();
     for (int i = 0; i < 32; ++i) {
-      const WeaponKind k = i % 8 == 0 ? WeaponKind::kHarpoon : (i % 8 == 1 ? WeaponKind::kTomahawk : WeaponKind::kTorpedo);
+      const WeaponKind k = i % 8 == 0 ? WeaponKind::kHarpoon
+                                      : (i % 8 == 1 ? WeaponKind::kTomahawk : WeaponKind::kTorpedo);
       CHECK(r.w->launch_free(k, i * 11.25 * kDeg, 20, 28, 1, r.ctx()));
     }
     size_t max_flying = 0;
