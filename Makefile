@@ -7,6 +7,7 @@
 #   make SAN=clang test-unit    the unit suites built by clang under ASan + UBSan with
 #                   float-cast-overflow (in build/clang-san)
 #   make test-under-load  make test three times with two CPU hogs running (tools/test/under_load.sh)
+#   make fuzz       every libFuzzer target FUZZ_SECONDS (default 60) each (mk/fuzz.mk)
 #   make bench      benchmarks (ratios against a baseline measured in the same run)
 #   make deps       install missing Debian packages
 # Modules are discovered: every .cpp/.c under a module folder goes into libkeel.a,
@@ -32,6 +33,8 @@ else ifeq ($(SAN),thread)
 BUILD ?= build/tsan
 else ifeq ($(SAN),clang)
 BUILD ?= build/clang-san
+else ifeq ($(SAN),fuzz)
+BUILD ?= build/fuzz
 else
 BUILD ?= build
 endif
@@ -43,7 +46,7 @@ MODULES := kernel hal dynamics net panels_can config app
 
 CXX ?= g++
 CC ?= gcc
-ifeq ($(SAN),clang)
+ifneq ($(filter clang fuzz,$(SAN)),)
 # Clang from Debian (clang, libclang-rt-14-dev), through ccache when the caller uses it.
 override CXX := $(if $(findstring ccache,$(CXX)),ccache )clang++
 override CC := $(if $(findstring ccache,$(CC)),ccache )clang
@@ -82,6 +85,15 @@ CXXFLAGS += $(SANFLAGS) -DKEEL_SAN=1
 CFLAGS += $(SANFLAGS)
 LDFLAGS += $(SANFLAGS)
 export UBSAN_OPTIONS ?= print_stacktrace=1 halt_on_error=1
+else ifeq ($(SAN),fuzz)
+# The libFuzzer library (in build/fuzz): the same clang checks, plus coverage feedback for
+# libFuzzer (fuzzer-no-link); mk/fuzz.mk links the targets in tools/fuzz/ against it.
+SANFLAGS := -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all \
+  -fno-omit-frame-pointer
+OPT := -O1
+CXXFLAGS += $(SANFLAGS) -DKEEL_SAN=1
+CFLAGS += $(SANFLAGS)
+LDFLAGS += $(SANFLAGS)
 endif
 
 # Extra objects (generated code) and libraries that fragments add.
@@ -152,6 +164,7 @@ run: deps
 
 test: deps
 	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory fuzz-build
 	@tools/test/run_all.sh $(BIN)
 
 # Unit suites only (no VM, no external tools): fast inner loop.

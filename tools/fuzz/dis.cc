@@ -1,5 +1,5 @@
-// libFuzzer entry for the DIS decoder (make fuzz-dis builds it with clang; the .cc suffix
-// keeps it out of the normal g++ build of tools/dis-fuzz).
+// libFuzzer target: the DIS decoder's fuzz body (net/dis/fuzz.hpp: decode, re-encode, compare,
+// the entity table), one datagram per input. Built by mk/fuzz.mk (make fuzz).
 #include <cstddef>
 #include <cstdint>
 
