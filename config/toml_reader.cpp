@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
+#include <utility>
 
 #define TOML_EXCEPTIONS 0
 #include <toml++/toml.h>
@@ -72,6 +74,97 @@ std::optional<double> as_number(const toml::node& n) {
 
 }  // namespace
 
+namespace {
+
+// Two defects of toml++ 3.3.0 (Debian 12), both found by the crew fuzz target (issue 16):
+//  - it asserts, aborting the process, when a table header's first key does not start
+//    with a key character or a quote ("[.a]", "[[=", "[ [a]]", "[[[1]]]"; fixed upstream in
+//    marzer/tomlplusplus#301): `keel check-config` of a file holding "[.a]" died of SIGABRT;
+//  - a non-ASCII character where it looks for whitespace (outside strings and comments,
+//    e.g. "z\u045Cm = 1") reaches TOML_UNREACHABLE in is_non_ascii_horizontal_whitespace:
+//    undefined behaviour (UBSan: "execution reached an unreachable program point").
+// Every parse is screened first. TOML allows non-ASCII text only in strings and comments
+// (and a leading byte-order mark), and a header must start with a key, so the screen
+// refuses nothing valid; it follows strings, comments and brackets so that only the lines
+// toml++ reads as table headers are checked. Returns the line and what is wrong, or nullopt.
+std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) {
+  auto key_start = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '"' || c == '\'';
+  };
+  const size_t n = t.size();
+  size_t depth = 0;  // open [ and { of values
+  bool line_start = true;
+  uint32_t line = 1;
+  for (size_t i = 0; i < n;) {
+    const char c = t[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+      line_start = true;
+      continue;
+    }
+    if (line_start && (c == ' ' || c == '\t' || c == '\r')) {
+      ++i;
+      continue;
+    }
+    if (line_start && depth == 0 && c == '[') {
+      size_t j = i + 1;
+      if (j < n && t[j] == '[') ++j;
+      while (j < n && (t[j] == ' ' || t[j] == '\t')) ++j;
+      if (j >= n || !key_start(t[j])) {
+        std::string what = "table header: expected a key (letters, digits, _ or -, or a quoted key) after '";
+        what.append(t.substr(i, j - i));
+        what += "'";
+        return std::make_pair(line, what);
+      }
+      i = j;
+      line_start = false;
+      continue;
+    }
+    line_start = false;
+    if (c == '#') {
+      while (i < n && t[i] != '\n') ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      const bool basic = c == '"';
+      if (i + 2 < n && t[i + 1] == c && t[i + 2] == c) {  // multi-line string
+        i += 3;
+        while (i < n && !(t[i] == c && i + 2 < n && t[i + 1] == c && t[i + 2] == c)) {
+          if (t[i] == '\n') ++line;
+          i += (basic && t[i] == '\\' && i + 1 < n && t[i + 1] != '\n') ? size_t{2} : size_t{1};
+        }
+        i = i + 3 < n ? i + 3 : n;
+      } else {
+        ++i;
+        while (i < n && t[i] != c && t[i] != '\n') {
+          i += (basic && t[i] == '\\' && i + 1 < n && t[i + 1] != '\n') ? size_t{2} : size_t{1};
+        }
+        if (i < n && t[i] == c) ++i;
+      }
+      continue;
+    }
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      if (i == 0 && t.substr(0, 3) == "\xEF\xBB\xBF") {  // UTF-8 byte-order mark
+        i = 3;
+        line_start = true;
+        continue;
+      }
+      return std::make_pair(line, std::string("non-ASCII character outside a string or comment"));
+    }
+    if (c == '[' || c == '{') {
+      ++depth;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+    ++i;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 struct Document::Impl {
   toml::table table;
 };
@@ -80,6 +173,10 @@ Document::~Document() = default;
 
 std::unique_ptr<Document> Document::parse_text(std::string text, const std::string& name,
                                                Diagnostics& diag) {
+  if (auto bad = screen_toml(text)) {
+    diag.error(name, bad->first, "", "TOML syntax error: " + bad->second);
+    return nullptr;
+  }
   auto result = toml::parse(text, name);
   if (!result) {
     const auto& err = result.error();
@@ -506,6 +603,10 @@ std::string to_text(const toml::table& t) {
 
 std::optional<std::string> merge_toml(const std::string& base_text, const std::string& base_name,
                                       const std::string& override_text, Diagnostics& diag) {
+  if (auto bad = screen_toml(base_text)) {
+    diag.error(base_name, bad->first, "", "TOML syntax error: " + bad->second);
+    return std::nullopt;
+  }
   auto base = toml::parse(base_text, base_name);
   if (!base) {
     diag.error(base_name, base.error().source().begin.line, "",
@@ -513,6 +614,10 @@ std::optional<std::string> merge_toml(const std::string& base_text, const std::s
     return std::nullopt;
   }
   if (override_text.empty()) return base_text;
+  if (auto bad = screen_toml(override_text)) {
+    diag.error("command line", bad->first, "", "bad override: " + bad->second);
+    return std::nullopt;
+  }
   auto over = toml::parse(override_text, std::string_view("command line"));
   if (!over) {
     diag.error("command line", over.error().source().begin.line, "",
@@ -554,6 +659,10 @@ std::string FileBundle::serialize(const std::string& config_text) const {
 }
 
 std::optional<std::string> FileBundle::parse(const std::string& blob, std::string& error) {
+  if (auto bad = screen_toml(blob)) {
+    error = "input log header: line " + std::to_string(bad->first) + ": " + bad->second;
+    return std::nullopt;
+  }
   auto r = toml::parse(blob, std::string_view("input log header"));
   if (!r) {
     error = std::string("input log header: ") + std::string(r.error().description());

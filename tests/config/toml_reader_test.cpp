@@ -76,6 +76,46 @@ TEST(TomlReader, SyntaxErrorsNameTheLine) {
   CHECK_TEXT(has_line(diag, "syntax.toml:2: TOML syntax error"), diag.text().c_str());
 }
 
+// Regression (tools/fuzz/crew, issue 16): toml++ 3.3.0 aborted the process on a table
+// header whose first key starts with another character ("[.a]"); every parse is screened.
+TEST(TomlReader, ATableHeaderWithoutAKeyIsASyntaxErrorNotAnAbort) {
+  for (const char* text : {"[.a]\n", "x = 1\n[[=]]\n", "[ [a]]\n", "[[[1]]]\n", "[", "a = 1\n  [\n"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "h.toml", d) == nullptr, text);
+    CHECK_TEXT(d.lines().size() == 1 && d.lines()[0].rfind("h.toml:", 0) == 0, d.text().c_str());
+    Diagnostics m;
+    CHECK_TEXT(!merge_toml(text, "base", "", m).has_value(), text);
+    CHECK_TEXT(!merge_toml("a = 1\n", "base", text, m).has_value(), text);
+  }
+  CHECK_TEXT(has_line([] {
+    Diagnostics d;
+    (void)Document::parse_text("a = 1\n\n[.a]\n", "h.toml", d);
+    return d;
+  }(), "h.toml:3: TOML syntax error: table header"), "line of the header");
+  // Brackets inside values, strings and comments are not headers; valid headers parse.
+  auto doc = Document::parse_text(
+      "x = [\n  [ 1, 2 ],\n  [\n  ],\n]\ns = \"\"\"\n[.not a header\n\"\"\"\nt = '[.'  # [.\n"
+      "[ a . b ]\n[[ \"q\" ]]\n['l']\n[_x-1]\n",
+      "ok.toml", diag);
+  CHECK_TEXT(doc != nullptr, diag.text().c_str());
+  // Regression (tools/fuzz/crew): a non-ASCII character outside a string or comment reached
+  // TOML_UNREACHABLE in toml++; it is a syntax error (inside strings and comments it is text).
+  for (const char* text : {"z\xd1\x9cm = 1\n", "a = 1 \xd1\x9c\n", "[a\xe3\x80\x80]\n", "\xc2\xa0" "a = 1\n"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "u.toml", d) == nullptr, text);
+    CHECK_TEXT(has_line(d, "u.toml:1: TOML syntax error: non-ASCII character"), d.text().c_str());
+  }
+  Diagnostics u;
+  auto utf8 = Document::parse_text(
+      "\xef\xbb\xbf# \xd1\x9c\na = \"\xd1\x9c\" # \xe3\x80\x80\nb = '''\n\xd1\x9c'''\n", "u.toml", u);
+  CHECK_TEXT(utf8 != nullptr, u.text().c_str());
+  CHECK_EQUAL(std::string("\xd1\x9c"), utf8->root().string("a"));
+  std::string err;
+  FileBundle files;
+  CHECK(!files.parse("[.x]\n", err).has_value());
+  CHECK_TEXT(err.find("input log header: line 1: table header") == 0, err.c_str());
+}
+
 TEST(TomlReader, ChoicesListWhatIsAllowed) {
   auto doc = Document::parse_text("eot = \"warp\"\n", "c.toml", diag);
   Table t = doc->root();
