@@ -39,7 +39,7 @@ BIN := $(BUILD)/bin
 OBJ := $(BUILD)/obj
 GEN := $(BUILD)/gen
 
-MODULES := kernel hal dynamics net panels_can config app
+MODULES := io kernel hal dynamics net panels_can config app
 
 CXX ?= g++
 CC ?= gcc

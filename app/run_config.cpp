@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <numbers>
 
+#include "config/crew_config.hpp"
+
 namespace keel::app {
 
 namespace {
@@ -155,7 +157,7 @@ RunConfig read_run_config(const std::string& text, const std::string& name,
   if (auto s = root.table("scripted_ownship", false)) read_scripted(*s, rc.scripted_ownship);
   {
     auto c = root.table("crew", false);
-    rc.crew = kernel::crew::read_crew_config(c ? &*c : nullptr, files, diag);
+    rc.crew = config::read_crew_config(c ? &*c : nullptr, files, diag);
   }
   if (auto d = root.table("dds", false)) {
     rc.dds.enabled = d->boolean("enabled", rc.dds.enabled);
@@ -169,7 +171,7 @@ RunConfig read_run_config(const std::string& text, const std::string& name,
   read_vehicle_section(root, files, diag, rc.vehicle);
   read_sensors_section(root, files, diag, rc.sensors);
   rc.sensors.config.periscope = rc.vehicle.vehicle.periscope;
-  if (auto c = root.table("can", false)) panels_can::read_can_config(*c, rc.can);
+  if (auto c = root.table("can", false)) read_can_config(*c, rc.can);
   root.finish();
   return rc;
 }

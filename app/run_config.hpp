@@ -15,7 +15,7 @@
 #include "kernel/kernel.hpp"
 #include "net/dis/config.hpp"
 #include "net/dds/config.hpp"
-#include "panels_can/can_config.hpp"
+#include "app/can_config.hpp"
 
 namespace keel::app {
 
@@ -44,7 +44,7 @@ struct RunConfig {
   kernel::crew::CrewConfig crew;  // [crew] + config/crew.toml + the key file
   net::dds::DdsConfig dds;
   VehicleSetup vehicle;           // [vehicle]: the vehicle file and initial state
-  panels_can::CanConfig can;     // [can]: console bus, candump log/replay
+  CanConfig can;     // [can]: console bus, candump log/replay
   SensorsSetup sensors;          // [sensors]: sonar file, visibility, seed (+ the vehicle's [periscope])
   std::string effective_text;  // the merged TOML this config was read from
 };

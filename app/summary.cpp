@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/vehicle_setup.hpp"
+#include "config/crew_config.hpp"
 #include "config/scenario.hpp"
 #include "net/dis/dis_component.hpp"
 #include "net/dis/text.hpp"
@@ -482,8 +483,8 @@ std::string check_file(const std::string& path, const std::string& text, config:
     if (sc && !sc->vehicle.empty()) (void)load_vehicle_file(sc->vehicle, files, diag);
     return "scenario";
   }
-  if (kernel::crew::looks_like_crew_config(text)) {
-    kernel::crew::check_crew_config(text, path, diag);
+  if (config::looks_like_crew_config(text)) {
+    config::check_crew_config(text, path, diag);
     return "crew configuration";
   }
   (void)read_run_config(text, path, files, diag);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <regex>
 
+#include "config/scenario_crew.hpp"
 #include "kernel/crew/wire.hpp"
 
 namespace keel::config {
@@ -74,11 +75,11 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
       o.error("t_s", "an order needs at least one control field (rudder_deg, stern_planes_deg, "
                      "fairwater_planes_deg, rpm, eot, mbt_vent_fwd, mbt_vent_aft, blow, ...)");
     }
-    kernel::crew::read_order_crew_keys(o, ord.crew);
+    read_order_crew_keys(o, ord.crew);
     o.finish();
     sc.orders.push_back(std::move(ord));
   }
-  kernel::crew::read_claims_and_faults(root, sc.crew);
+  read_claims_and_faults(root, sc.crew);
   read_scenario_checks(root, file, sc.duration_s, sc.checks);
   root.finish();
   std::stable_sort(sc.orders.begin(), sc.orders.end(),

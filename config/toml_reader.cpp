@@ -7,7 +7,7 @@
 #define TOML_EXCEPTIONS 0
 #include <toml++/toml.h>
 
-#include "kernel/regular_file.hpp"
+#include "io/regular_file.hpp"
 
 namespace keel::config {
 
@@ -36,7 +36,7 @@ std::string Diagnostics::text() const {
 
 std::optional<std::string> read_file(const std::string& path, std::string& error) {
   std::string text;
-  if (!kernel::read_regular_file(path, kernel::kMaxTextFileBytes, "a configuration file", text, error)) {
+  if (!io::read_regular_file(path, io::kMaxTextFileBytes, "a configuration file", text, error)) {
     return std::nullopt;
   }
   return text;

@@ -122,7 +122,7 @@ class Document {
 };
 
 // Reads a whole file; nullopt when unreadable. Only regular files of at most
-// kernel::kMaxTextFileBytes (kernel/regular_file.hpp): /dev/zero, a named pipe or a
+// io::kMaxTextFileBytes (io/regular_file.hpp): /dev/zero, a named pipe or a
 // directory is refused, never read. The second form says why ("PATH: is a named pipe
 // (FIFO), not a regular file").
 std::optional<std::string> read_file(const std::string& path);

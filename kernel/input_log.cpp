@@ -1,7 +1,7 @@
 #include "kernel/input_log.hpp"
 
 #include "kernel/le_bytes.hpp"
-#include "kernel/regular_file.hpp"
+#include "io/regular_file.hpp"
 #include "kernel/thread_name.hpp"
 
 #include <unistd.h>
@@ -221,7 +221,7 @@ bool InputLogWriter::close(uint64_t ticks, uint64_t final_hash, std::string& err
 std::optional<InputLog> read_input_log(const std::string& path, std::string& error) {
   std::string text;
   std::string why;
-  if (!read_regular_file(path, kMaxInputLogBytes, "an input log", text, why)) {
+  if (!io::read_regular_file(path, kMaxInputLogBytes, "an input log", text, why)) {
     error = path + ": " + why;
     return std::nullopt;
   }

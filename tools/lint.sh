@@ -1,19 +1,32 @@
 #!/usr/bin/env bash
 # Keel's static checks (make lint; make test runs them through tests/lint/lint_test.sh):
-# cppcheck over every module, clang-tidy (.clang-tidy's small set) over every module source.
-# Prints TAP lines. KEEL_LINT_FILES limits clang-tidy to the listed files.
+# the layering rules over every #include of the tree (tools/lint/check_includes.py,
+# docs/layering.md), cppcheck over every module, clang-tidy (.clang-tidy's small set) over
+# every module source. Prints TAP lines (three) and exits non-zero when one is not ok.
+# KEEL_LINT_FILES limits clang-tidy to the listed files; KEEL_LINT_CHECKS=includes runs
+# the include rules alone (tests/lint/include_rules_test.sh).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-modules=(kernel hal dynamics net panels_can config app)
+modules=(io kernel hal dynamics net panels_can config app)
 existing=()
 for m in "${modules[@]}"; do [[ -d $m ]] && existing+=("$m"); done
 gen=${KEEL_BUILD:-$root/build}/gen
+status=0
+
+if out=$(/usr/bin/python3 tools/lint/check_includes.py --root "$root" 2>&1); then
+  echo "ok - include rules: ${out#check_includes: }"
+else
+  echo "$out" | sed 's/^/# /'
+  echo "not ok - include rules: $(echo "$out" | tail -1 | sed 's/^check_includes: //')"
+  status=1
+fi
+[[ ${KEEL_LINT_CHECKS:-all} == includes ]] && exit $status
 
 out=$(cppcheck --quiet --std=c++20 --language=c++ --enable=warning,performance,portability \
   --inline-suppr --error-exitcode=1 -I. -I"$gen" --suppress=missingIncludeSystem \
   "${existing[@]}" 2>&1)
-if [[ $? -eq 0 ]]; then echo "ok - cppcheck: ${existing[*]}"; else echo "$out"; echo "not ok - cppcheck"; fi
+if [[ $? -eq 0 ]]; then echo "ok - cppcheck: ${existing[*]}"; else echo "$out"; echo "not ok - cppcheck"; status=1; fi
 
 if [[ -n ${KEEL_LINT_FILES:-} ]]; then
   read -r -a files <<<"$KEEL_LINT_FILES"
@@ -27,7 +40,7 @@ cache=${KEEL_BUILD:-$root/build}/lint-cache
 mkdir -p "$cache"
 key_of() {
   local f=$1 d=${KEEL_BUILD:-$root/build}/obj/$1.d deps=()
-  [[ -f $d ]] && mapfile -t deps < <(tr -s ' \\' '\n' <"$d" | grep -E '^(kernel|hal|dynamics|net|panels_can|config|app)/' | sort -u)
+  [[ -f $d ]] && mapfile -t deps < <(tr -s ' \\' '\n' <"$d" | grep -E '^(io|kernel|hal|dynamics|net|panels_can|config|app)/' | sort -u)
   cat "$f" "${deps[@]}" .clang-tidy 2>/dev/null | sha1sum | cut -d' ' -f1
 }
 todo=()
@@ -43,7 +56,9 @@ for f in "${todo[@]}"; do printf '%s\n%s\n' "$f" "$(key_of "$f")"; done | xargs 
 if [[ -s $log.failed ]]; then
   for f in "$log".*; do [[ $f == "$log.failed" ]] || grep -E "(error|warning):" -A3 "$f"; done | head -80
   echo "not ok - clang-tidy: $(tr '\n' ' ' <"$log.failed")"
+  status=1
 else
   echo "ok - clang-tidy: ${#files[@]} files (${#todo[@]} checked, the rest unchanged since they passed)"
 fi
 rm -f "$log" "$log".*
+exit $status

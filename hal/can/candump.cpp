@@ -3,7 +3,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "kernel/regular_file.hpp"
+#include "io/regular_file.hpp"
 
 namespace keel::hal {
 namespace {
@@ -234,7 +234,7 @@ std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::stri
 
 bool read_candump_file(const std::string& path, std::vector<CandumpRecord>& out, std::string& error) {
   std::string text, why;
-  if (!kernel::read_regular_file(path, kernel::kMaxCandumpFileBytes, "a candump capture", text, why)) {
+  if (!io::read_regular_file(path, io::kMaxCandumpFileBytes, "a candump capture", text, why)) {
     error = path + ": " + why;
     return false;
   }

@@ -195,20 +195,7 @@ class Signer {
   Cmac mac_;
 };
 
-// The key file (docs: kernel/crew/README.md "Key file"), read at configure:
-//     format = "keel-crew-keys-1"
-//     [[station]]
-//     id = 1                      # 1..253 (0 is the internal scenario station)
-//     name = "helm-console"
-//     key = "00112233445566778899aabbccddeeff"   # AES-128, 32 hex digits
-// The file must not be readable by group or others (like ssh keys); errors name
-// file:line and key. Returns false with `error` (one line per problem).
-[[nodiscard]] bool read_key_file(const std::string& path, std::vector<StationKey>& out,
-                                 std::string& error);
-// Writes a key file (mode 0600) for `stations` with fresh random keys. For `keel keygen`
-// and tests. False and `error` on failure.
-[[nodiscard]] bool write_key_file(const std::string& path, const std::vector<StationKey>& stations,
-                                  std::string& error);
+// The key file (read_key_file, write_key_file) is config/key_file.hpp: the kernel reads no files.
 // Hex (lower case) of a key, and back. parse_key is false unless exactly 32 hex digits.
 std::string key_hex(const Key& key);
 [[nodiscard]] bool parse_key(std::string_view hex, Key& out) noexcept;

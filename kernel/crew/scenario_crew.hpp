@@ -22,6 +22,8 @@
 // every scenario_heartbeat_period_s from its first message until it is silenced or the
 // scenario ends. A fault also enters as a kFault input (logged: the arbiter drops the
 // silenced station's inputs, as if its link were cut).
+// Reading these keys from a scenario file is config/scenario_crew.hpp (the kernel reads
+// no files); this part builds the signed inputs from the plain structures.
 // Configure phase only (allocates freely).
 #pragma once
 
@@ -30,7 +32,6 @@
 #include <string>
 #include <vector>
 
-#include "config/toml_reader.hpp"
 #include "kernel/crew/crew_config.hpp"
 #include "kernel/crew/wire.hpp"
 #include "kernel/input.hpp"
@@ -77,12 +78,6 @@ struct TimedInput {
   InputKind kind = InputKind::kOrder;
   std::vector<uint8_t> bytes;
 };
-
-// For the scenario loader: reads station/role/tamper/replay_at_s from one [[orders]]
-// table into `o` (the loader fills t_s, line and fields).
-void read_order_crew_keys(config::Table& t, ScenarioCrewOrder& o);
-// Reads every [[claims]] and [[faults]] entry of a scenario's root table.
-void read_claims_and_faults(config::Table& root, ScenarioCrew& out);
 
 // Builds the timed inputs (sorted by time, stable) for a scenario of `duration_s`.
 // False and `error` (naming file:line) when a station other than 0 has no key in the

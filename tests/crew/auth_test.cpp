@@ -9,10 +9,13 @@
 #include <fstream>
 
 #include "kernel/alloc_counter.hpp"
+#include "config/key_file.hpp"
 #include "kernel/crew/auth.hpp"
 #include "tests/crew/crew_test_support.hpp"
 
 using namespace keel::kernel::crew;
+using keel::config::read_key_file;
+using keel::config::write_key_file;
 
 TEST_GROUP(CrewAuth) {
   std::vector<StationKey> keys;

@@ -3,11 +3,13 @@
 
 #include <fstream>
 
-#include "kernel/crew/crew_config.hpp"
+#include "config/crew_config.hpp"
+#include "config/key_file.hpp"
 #include "tests/crew/crew_test_support.hpp"
 
 using namespace keel;
 using namespace keel::kernel::crew;
+using keel::config::write_key_file;
 
 TEST_GROUP(CrewConfig) {
   TempDir dir;

@@ -2,6 +2,7 @@
 // in time order with heartbeats, tampering for the refusal cases, parse errors.
 #include <CppUTest/TestHarness.h>
 
+#include "config/scenario_crew.hpp"
 #include "kernel/crew/scenario_crew.hpp"
 #include "tests/crew/crew_rig.hpp"
 

@@ -39,6 +39,7 @@
 
 #include "hal/can/can_port.hpp"
 #include "hal/can/candump.hpp"
+#include "config/key_file.hpp"
 #include "kernel/crew/auth.hpp"
 #include "panels_can/codec.hpp"
 #include "panels_can/console_frames.hpp"
@@ -221,7 +222,7 @@ int cmd_decode(const std::string& text) {
 int cmd_log(const std::string& key_file, const std::string& iface, uint64_t counter_base, double t0_s) {
   Keys keys;
   std::string err;
-  if (!key_file.empty() && !crew::read_key_file(key_file, keys.keys, err)) {
+  if (!key_file.empty() && !keel::config::read_key_file(key_file, keys.keys, err)) {
     std::cerr << "keel-cantool log: " << err << '\n';
     return 3;
   }
@@ -473,7 +474,7 @@ int main(int argc, char** argv) {
     Keys keys;
     crew::Signer* signer = nullptr;
     if (!key_file.empty()) {
-      if (!crew::read_key_file(key_file, keys.keys, err) ||
+      if (!keel::config::read_key_file(key_file, keys.keys, err) ||
           (signer = keys.signer(static_cast<uint8_t>(station), err)) == nullptr) {
         std::cerr << "keel-cantool encode: " << err << '\n';
         return 3;

@@ -49,6 +49,7 @@
 
 #include "hal/can/can_port.hpp"
 #include "hal/can/candump.hpp"
+#include "config/key_file.hpp"
 #include "kernel/crew/auth.hpp"
 #include "panels_can/console_emulator.hpp"
 
@@ -623,7 +624,7 @@ int main(int argc, char** argv) {
   opt.joystick = !joystick_path.empty();
   if (!key_file.empty()) {
     std::vector<crew::StationKey> keys;
-    if (!crew::read_key_file(key_file, keys, err)) {
+    if (!keel::config::read_key_file(key_file, keys, err)) {
       std::cerr << "keel-console: " << err << '\n';
       return 3;
     }

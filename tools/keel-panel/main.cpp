@@ -23,6 +23,7 @@
 #include "app/cli.hpp"
 
 #include "kernel/control_fields.hpp"
+#include "config/key_file.hpp"
 #include "kernel/crew/auth.hpp"
 #include "kernel/crew/roles.hpp"
 #include "kernel/crew/wire.hpp"
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
     }
   } else if (!key_file.empty()) {
     std::vector<crew::StationKey> keys;
-    if (!crew::read_key_file(key_file, keys, err)) {
+    if (!keel::config::read_key_file(key_file, keys, err)) {
       std::cerr << "keel-panel: " << err << '\n';
       return 3;
     }

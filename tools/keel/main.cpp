@@ -27,6 +27,7 @@
 #include "net/dis/config.hpp"
 #include "config/uuvmodel_import.hpp"
 #include "hal/realtime.hpp"
+#include "config/key_file.hpp"
 #include "kernel/crew/auth.hpp"
 #include "kernel/status.hpp"
 #include "kernel/thread_name.hpp"
@@ -292,7 +293,7 @@ std::string prepare_demo(CommonRun& o, keel::app::DemoSetup& demo, std::string& 
   const std::string keys_path = o.run_dir + "/crew-keys.toml";
   std::vector<keel::kernel::crew::StationKey> keys;
   if (!fresh_keys({{1, "demo-ood"}, {2, "demo-helm"}, {3, "demo-weapons"}, {4, "visitor"}}, keys, err) ||
-      !keel::kernel::crew::write_key_file(keys_path, keys, err)) {
+      !keel::config::write_key_file(keys_path, keys, err)) {
     return keys_path + ": " + err;
   }
   demo.keys = keys;
@@ -664,7 +665,7 @@ int cmd_keygen(const std::string& path, const std::vector<std::string>& stations
     return code(ExitCode::kUsage);
   }
   std::string err;
-  if (!crew::write_key_file(path, keys, err)) {
+  if (!keel::config::write_key_file(path, keys, err)) {
     std::cerr << "keel keygen: " << err << '\n';
     return code(ExitCode::kRuntimeFault);
   }

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace keel::kernel {
+namespace keel::io {
 
 // Size limits, per kind of file.
 inline constexpr uint64_t kMaxTextFileBytes = 16ull << 20;      // TOML: config, vehicle, scenario, keys
@@ -22,4 +22,4 @@ inline constexpr uint64_t kMaxCandumpFileBytes = 512ull << 20;  // candump captu
 [[nodiscard]] bool read_regular_file(const std::string& path, uint64_t max_bytes, std::string_view what,
                                      std::string& out, std::string& error);
 
-}  // namespace keel::kernel
+}  // namespace keel::io

@@ -1,11 +1,19 @@
-#include "kernel/crew/crew_config.hpp"
+#include "config/crew_config.hpp"
+
+#include "config/key_file.hpp"
 
 #include <sys/stat.h>
 
 #include <cstdlib>
 #include <sstream>
 
-namespace keel::kernel::crew {
+namespace keel::config {
+
+using kernel::crew::CrewConfig;
+using kernel::crew::AutohelmGains;
+using kernel::crew::kRoles;
+using kernel::crew::role_by_name;
+using kernel::crew::RoleSet;
 namespace {
 
 std::string expand_home(const std::string& p) {
@@ -21,7 +29,7 @@ bool exists(const std::string& p) {
 
 }  // namespace
 
-void read_crew_table(config::Table& t, CrewConfig& c) {
+void read_crew_table(Table& t, CrewConfig& c) {
   c.keys_path = t.string("keys", c.keys_path);
   c.bench_mode = t.boolean("bench_mode", c.bench_mode);
   if (t.has("scenario_roles")) {
@@ -99,10 +107,10 @@ bool looks_like_crew_config(const std::string& text) {
   return false;
 }
 
-void check_crew_config(const std::string& text, const std::string& file, config::Diagnostics& diag) {
-  auto doc = config::Document::parse_text(text, file, diag);
+void check_crew_config(const std::string& text, const std::string& file, Diagnostics& diag) {
+  auto doc = Document::parse_text(text, file, diag);
   if (!doc) return;
-  config::Table root = doc->root();
+  Table root = doc->root();
   CrewConfig c;
   read_crew_table(root, c);
   const std::string keys = expand_home(c.keys_path);
@@ -112,7 +120,7 @@ void check_crew_config(const std::string& text, const std::string& file, config:
   }
 }
 
-CrewConfig read_crew_config(config::Table* overrides, config::FileBundle& files, config::Diagnostics& diag) {
+CrewConfig read_crew_config(Table* overrides, FileBundle& files, Diagnostics& diag) {
   CrewConfig c;
   std::string text = kEmbeddedCrewConfig;
   std::string name = "embedded default (config/crew.toml)";
@@ -128,9 +136,9 @@ CrewConfig read_crew_config(config::Table* overrides, config::FileBundle& files,
     name = path;
     c.source = path;
   }
-  auto doc = config::Document::parse_text(text, name, diag);
+  auto doc = Document::parse_text(text, name, diag);
   if (!doc) return c;
-  config::Table root = doc->root();
+  Table root = doc->root();
   read_crew_table(root, c);
   if (overrides) {
     c.keys_path = overrides->string("keys", c.keys_path);
@@ -159,4 +167,4 @@ CrewConfig read_crew_config(config::Table* overrides, config::FileBundle& files,
   return c;
 }
 
-}  // namespace keel::kernel::crew
+}  // namespace keel::config

@@ -1,8 +1,8 @@
-#include "panels_can/can_config.hpp"
+#include "app/can_config.hpp"
 
 #include <charconv>
 
-namespace keel::panels_can {
+namespace keel::app {
 namespace {
 
 bool parse_hex(std::string_view s, uint32_t& out) {
@@ -55,4 +55,4 @@ void read_can_config(config::Table& t, CanConfig& out) {
   t.finish();
 }
 
-}  // namespace keel::panels_can
+}  // namespace keel::app

@@ -24,18 +24,18 @@
 #include "hal/can/can_port.hpp"
 #include "panels_can/consoles_config.hpp"
 
-namespace keel::panels_can {
+namespace keel::app {
 
 struct CanConfig {
   CanConfig() { bus_cfg.port.filters = {{0x100, 0x700, false}, {0x200, 0x600, false}}; }
   std::string bus;       // the spec as written ("" = no bus)
   hal::CanSpec spec;     // parsed
   hal::CanBusConfig bus_cfg;
-  ConsolesConfig consoles;
+  panels_can::ConsolesConfig consoles;
   std::string replay;    // candump log to play in
 };
 
 // Reads [can] into `out` (defaults for missing keys); errors name file:line: key.
 void read_can_config(config::Table& t, CanConfig& out);
 
-}  // namespace keel::panels_can
+}  // namespace keel::app

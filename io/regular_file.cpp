@@ -1,5 +1,5 @@
 // Bounded reads of regular files (see regular_file.hpp).
-#include "kernel/regular_file.hpp"
+#include "io/regular_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace keel::kernel {
+namespace keel::io {
 namespace {
 
 const char* kind_of(mode_t m) {
@@ -82,4 +82,4 @@ bool read_regular_file(const std::string& path, uint64_t max_bytes, std::string_
   return true;
 }
 
-}  // namespace keel::kernel
+}  // namespace keel::io
