@@ -253,7 +253,16 @@ def main():
         put("dds_latency_ratio_vs_ddsperf", None, "x", "ddsperf", None, None, "<= 1.5",
             note="dds_bench.sh gave no figures: " + p.stdout[-200:].replace("\n", " "))
 
-    record = {"git_revision": git_rev(), "loadavg_start": load_before, "loadavg_end": loadavg(),
+    # --- keel-render frame time (tools/bench/render_bench.sh ran before this, same run) ------
+    rpath = os.path.join(os.path.dirname(out_path), "render_fps.json")
+    try:
+        results.update(json.load(open(rpath)))
+    except (OSError, ValueError) as e:
+        put("render_fps", None, "frames/s", "clear-only frames", None, None, ">= 20",
+            note=f"{rpath}: {e}")
+
+    record = {"git_revision": git_rev(), "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
+              "machine": machine(), "loadavg_start": load_before, "loadavg_end": loadavg(),
               "cpus": os.cpu_count(), "live_seconds": seconds, "results": results}
     os.makedirs(os.path.dirname(out_path), exist_ok=True)
     with open(out_path, "w") as f:
@@ -264,8 +273,21 @@ def main():
         update_readme(readme, record)
 
 
+def machine():
+    model = "unknown CPU"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{os.uname().sysname} {os.uname().release} {os.uname().machine}, {model}"
+
+
 def table(record):
-    lines = [f"Keel {record['git_revision']}, {record['cpus']} CPUs, load average "
+    lines = [f"Keel {record['git_revision']}, {record.get('date_utc', '?')} UTC, {record.get('machine', '?')}, "
+             f"{record['cpus']} CPUs, load average "
              f"{record['loadavg_start'][0]:.2f} -> {record['loadavg_end'][0]:.2f}", "",
              "| figure | value | unit | floor or peer (same run) | floor | ratio | target |",
              "|---|---:|---|---|---:|---:|---|"]
