@@ -9,7 +9,7 @@
 #define TOML_EXCEPTIONS 0
 #include <toml++/toml.h>
 
-#include "kernel/regular_file.hpp"
+#include "io/regular_file.hpp"
 
 namespace keel::config {
 
@@ -27,6 +27,21 @@ void Diagnostics::error(std::string_view file, uint32_t line, std::string_view k
   lines_.push_back(std::move(s));
 }
 
+void Diagnostics::warning(std::string_view file, uint32_t line, std::string_view key,
+                          std::string_view what) {
+  std::string s(file);
+  s += ':';
+  s += std::to_string(line);
+  s += ": ";
+  if (!key.empty()) {
+    s += key;
+    s += ": ";
+  }
+  s += "warning: ";
+  s += what;
+  warnings_.push_back(std::move(s));
+}
+
 std::string Diagnostics::text() const {
   std::string out;
   for (const auto& l : lines_) {
@@ -38,7 +53,7 @@ std::string Diagnostics::text() const {
 
 std::optional<std::string> read_file(const std::string& path, std::string& error) {
   std::string text;
-  if (!kernel::read_regular_file(path, kernel::kMaxTextFileBytes, "a configuration file", text, error)) {
+  if (!io::read_regular_file(path, io::kMaxTextFileBytes, "a configuration file", text, error)) {
     return std::nullopt;
   }
   return text;
