@@ -1,4 +1,4 @@
-// libFuzzer target: the crew configuration reader (kernel/crew/crew_config.cpp,
+// libFuzzer target: the crew configuration reader (config/crew_config.cpp,
 // read_crew_table: crew.toml through config::Table), one crew.toml per input. The key
 // file it may name is not read (read_crew_table takes the table alone).
 // Invariants: every diagnostic names the file; the values read are finite and in the
@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "kernel/crew/crew_config.hpp"
+#include "config/crew_config.hpp"
 #include "tools/fuzz/loader_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (doc) {
     config::Table root = doc->root();
     kernel::crew::CrewConfig c;
-    kernel::crew::read_crew_table(root, c);
+    config::read_crew_table(root, c);
     if (diag.ok()) {
       if (!(std::isfinite(c.heartbeat_timeout_s) && c.heartbeat_timeout_s > 0 && std::isfinite(c.relief_timeout_s) &&
             c.relief_timeout_s >= 0 && std::isfinite(c.alarm_hold_s) && c.alarm_hold_s >= 0 &&
