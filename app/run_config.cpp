@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <numbers>
 
+#include "config/crew_config.hpp"
+
 namespace keel::app {
 
 namespace {
@@ -155,7 +157,7 @@ RunConfig read_run_config(const std::string& text, const std::string& name,
   if (auto s = root.table("scripted_ownship", false)) read_scripted(*s, rc.scripted_ownship);
   {
     auto c = root.table("crew", false);
-    rc.crew = kernel::crew::read_crew_config(c ? &*c : nullptr, files, diag);
+    rc.crew = config::read_crew_config(c ? &*c : nullptr, files, diag);
   }
   if (auto d = root.table("dds", false)) {
     rc.dds.enabled = d->boolean("enabled", rc.dds.enabled);
@@ -174,7 +176,7 @@ RunConfig read_run_config(const std::string& text, const std::string& name,
     const dynamics::NedOrigin origin(rc.world.origin_lat_deg * kDeg, rc.world.origin_lon_deg * kDeg);
     read_weapons_section(root, files, diag, rc.vehicle.vehicle, origin, rc.weapons);
   }
-  if (auto c = root.table("can", false)) panels_can::read_can_config(*c, rc.can);
+  if (auto c = root.table("can", false)) read_can_config(*c, rc.can);
   root.finish();
   return rc;
 }

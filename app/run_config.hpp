@@ -16,7 +16,7 @@
 #include "kernel/kernel.hpp"
 #include "net/dis/config.hpp"
 #include "net/dds/config.hpp"
-#include "panels_can/can_config.hpp"
+#include "app/can_config.hpp"
 
 namespace keel::app {
 
@@ -45,7 +45,7 @@ struct RunConfig {
   kernel::crew::CrewConfig crew;  // [crew] + config/crew.toml + the key file
   net::dds::DdsConfig dds;
   VehicleSetup vehicle;           // [vehicle]: the vehicle file and initial state
-  panels_can::CanConfig can;     // [can]: console bus, candump log/replay
+  CanConfig can;     // [can]: console bus, candump log/replay
   SensorsSetup sensors;          // [sensors]: sonar file, visibility, seed (+ the vehicle's [periscope])
   WeaponsSetup weapons;          // [weapons]: missions (+ the vehicle's [weapons] and the weapon files)
   std::string effective_text;  // the merged TOML this config was read from
