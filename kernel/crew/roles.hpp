@@ -9,8 +9,12 @@
 //  - Every control field is owned by exactly one role: checked at compile time below.
 //  - Range rules (how an out-of-range value is treated) are part of the authority row:
 //    kClamp (clamped to [min, max] and counted as crew.clamped), kRefuse (the field is
-//    refused and counted as crew.out_of_range), kWrap360 (angles: any finite value is
-//    wrapped into [0, 360), not counted). Non-finite values are always refused.
+//    refused and counted as crew.out_of_range), kWrap360 (angles: a value within
+//    +-kMaxWrapDeg, ten turns, is wrapped into [0, 360), not counted; beyond that it is
+//    refused as crew.out_of_range before any wrap: an order of -1e250 deg is an attack or
+//    a fault, never a course). Non-finite values are always refused, and so is any value
+//    outside a non-number field's range before it is converted (issue 15 item 7: no
+//    float-to-integer conversion of an absurd value, which is undefined behaviour).
 //  - Wire ids: a role's numeric id is its enumerator value (u8 on every wire: the kOrder
 //    payload, crew wire messages, CAN signals, DDS). 0xFF means "no role given".
 #pragma once
@@ -175,17 +179,21 @@ enum class RangeOutcome : uint8_t { kInRange, kClamped, kRefused };
 
 // Applies field f's range rule to `v`; on kInRange/kClamped `out` holds the value to set.
 // Bools, enums and events must be integral and within [min, max] (else refused).
+inline constexpr double kMaxWrapDeg = 3600.0;  // kWrap360: larger magnitudes are refused
+
 constexpr RangeOutcome apply_range(Field f, double v, double& out) noexcept {
   const FieldInfo& fi = kernel::info(f);
   if (!(v == v) || v > 1e300 || v < -1e300) return RangeOutcome::kRefused;  // NaN, inf
   if (fi.kind != FieldKind::kNumber) {
+    if (v < fi.min || v > fi.max) return RangeOutcome::kRefused;  // before the integer cast
     const double r = static_cast<double>(static_cast<int64_t>(v));
-    if (r != v || v < fi.min || v > fi.max) return RangeOutcome::kRefused;
+    if (r != v) return RangeOutcome::kRefused;
     out = v;
     return RangeOutcome::kInRange;
   }
   switch (authority(f).rule) {
     case RangeRule::kWrap360: {
+      if (v < -kMaxWrapDeg || v > kMaxWrapDeg) return RangeOutcome::kRefused;  // before the wrap
       double w = v;
       if (w < 0.0 || w >= 360.0) {
         const double turns = static_cast<double>(static_cast<int64_t>(w / 360.0));

@@ -304,6 +304,26 @@ TEST(CrewArbiter, RangeRulesClampRefuseAndCount) {
   UNSIGNED_LONGS_EQUAL(2, rig.count("crew.out_of_range"));
 }
 
+// Issue 15 item 7: an authenticated OOD ordering a course of -1e250 (and an azimuth of
+// 1e19) had it wrapped through undefined behaviour and accepted. Now each is refused and
+// counted as crew.out_of_range, and the last good order stands.
+TEST(CrewArbiter, AbsurdCourseFromAnAuthenticatedOodIsRefusedAndCounted) {
+  CrewRig rig({2});
+  rig.add(1, rig.claim(2, {Role::kOod}));
+  rig.add(3, rig.control(2, kOodRole, {{Field::kOrderedCourseDeg, 45}}));
+  rig.add(5, rig.control(2, kOodRole, {{Field::kOrderedCourseDeg, -1e250}}));
+  rig.add(6, rig.control(2, kOodRole, {{Field::kPeriscopeAzimuthDeg, 1e19}}));
+  rig.add(7, rig.control(2, kOodRole, {{Field::kOrderedCourseDeg, 3610}}));
+  rig.heartbeats(2, 2, 20);
+  rig.sort_script();
+  rig.start();
+  rig.run(10);
+  LONGS_EQUAL(2, rig.arb->holder(Role::kOod));
+  DOUBLES_EQUAL(45, rig.ctl.get(Field::kOrderedCourseDeg), 0);
+  DOUBLES_EQUAL(0, rig.ctl.get(Field::kPeriscopeAzimuthDeg), 0);
+  UNSIGNED_LONGS_EQUAL(3, rig.count("crew.out_of_range"));
+}
+
 TEST(CrewArbiter, ScenarioInputsFromOtherStationsNeedBenchMode) {
   {
     CrewRig rig({1});

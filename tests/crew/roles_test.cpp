@@ -84,3 +84,31 @@ TEST(CrewRoles, RangeRulesClampRefuseWrap) {
   CHECK(apply_range(Field::kRudderDeg, std::numeric_limits<double>::quiet_NaN(), out) == RangeOutcome::kRefused);
   CHECK(apply_range(Field::kOrderedCourseDeg, std::numeric_limits<double>::infinity(), out) == RangeOutcome::kRefused);
 }
+
+// Issue 15 item 7: an authenticated OOD ordering a course of -1e250 was accepted (the wrap
+// cast it to int64_t: undefined behaviour, and the autohelm steered hard over). Angles
+// beyond ten turns are refused before any wrap; ten turns still wrap.
+TEST(CrewRoles, AbsurdAnglesAreRefusedBeforeTheWrap) {
+  for (Field f : {Field::kOrderedCourseDeg, Field::kPeriscopeAzimuthDeg, Field::kTorpedoCourseDeg,
+                  Field::kHarpoonBearingDeg}) {
+    for (double v : {-1e250, 1e250, -1e300, 1e19, -9.3e18, 3600.5, -3600.001}) {
+      double out = -1;
+      CHECK_TEXT(apply_range(f, v, out) == RangeOutcome::kRefused, keel::kernel::info(f).name.data());
+      DOUBLES_EQUAL(-1, out, 0);  // nothing written
+    }
+    double out = -1;
+    CHECK(apply_range(f, 3600, out) == RangeOutcome::kInRange);
+    DOUBLES_EQUAL(0, out, 0);
+    CHECK(apply_range(f, -3600, out) == RangeOutcome::kInRange);
+    DOUBLES_EQUAL(0, out, 0);
+    CHECK(apply_range(f, -3599.5, out) == RangeOutcome::kInRange);
+    DOUBLES_EQUAL(0.5, out, 1e-9);
+  }
+  // Non-number fields: an absurd value is refused before it is converted to an integer.
+  for (double v : {1e250, -1e250, 9.3e18, -9.3e18}) {
+    double out = -1;
+    CHECK(apply_range(Field::kEot, v, out) == RangeOutcome::kRefused);
+    CHECK(apply_range(Field::kBlow, v, out) == RangeOutcome::kRefused);
+    DOUBLES_EQUAL(-1, out, 0);
+  }
+}
