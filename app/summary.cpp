@@ -355,6 +355,17 @@ std::string summary_json(Topology& topo) {
     c["helm_free_ticks"] = arb.ticks_helm_free();
     c["handovers"] = arb.handovers();
     c["stations_lost"] = arb.stations_lost();
+    c["reliefs_expired"] = arb.reliefs_expired();
+    nlohmann::ordered_json reliefs = nlohmann::ordered_json::object();
+    for (const auto& ri : crew::kRoles) {
+      const auto& rr = arb.last_relief(ri.role);
+      if (rr.from == crew::kNoStation) continue;
+      reliefs[std::string(ri.name)] = {{"from", rr.from},
+                                       {"to", rr.to},
+                                       {"asked_at_s", static_cast<double>(rr.asked_ns) * 1e-9},
+                                       {"granted_at_s", static_cast<double>(rr.granted_ns) * 1e-9}};
+    }
+    c["reliefs"] = reliefs;  // the last relief of each role: who asked and when
     nlohmann::ordered_json alarms = nlohmann::ordered_json::array();
     if (m.alarms & crew::kAlarmConsoleLost) alarms.push_back("console_lost");
     if (m.alarms & crew::kAlarmInputsRefused) alarms.push_back("inputs_refused");

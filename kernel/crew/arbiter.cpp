@@ -268,7 +268,10 @@ void Arbiter::check_timeouts(const TickContext& ctx) noexcept {
   }
   for (const auto& ri : kRoles) {
     Relief& rl = relief_[static_cast<size_t>(ri.role)];
-    if (rl.claimant != kNoStation && ctx.sim_time_ns > rl.expires_ns) rl = Relief{};
+    if (rl.claimant != kNoStation && ctx.sim_time_ns > rl.expires_ns) {
+      rl = Relief{};
+      ++reliefs_expired_;
+    }
   }
 }
 
@@ -296,8 +299,13 @@ void Arbiter::claim(const Request& q, Role r, const TickContext& ctx) noexcept {
   s->last_claim_holder = h;
   ++generation_;
   refuse(r_role_held_, subject_of(q.station, static_cast<uint8_t>(r), h), ctx, held_detail(r, h));
-  relief_[static_cast<size_t>(r)] =
-      Relief{q.station, ctx.sim_time_ns + static_cast<int64_t>(std::llround(cfg_.relief_timeout_s * 1e9))};
+  // Pending as a relief request, unless another station's request is still pending (the
+  // first to ask is relieved first; an expired one was cleared in check_timeouts).
+  Relief& rl = relief_[static_cast<size_t>(r)];
+  if (rl.claimant == kNoStation || rl.claimant == q.station) {
+    rl = Relief{q.station, ctx.sim_time_ns,
+                ctx.sim_time_ns + static_cast<int64_t>(std::llround(cfg_.relief_timeout_s * 1e9))};
+  }
 }
 
 void Arbiter::release(const Request& q, Role r, const TickContext& ctx) noexcept {
@@ -307,8 +315,9 @@ void Arbiter::release(const Request& q, Role r, const TickContext& ctx) noexcept
   }
   Relief& rl = relief_[static_cast<size_t>(r)];
   const Station* c = rl.claimant == kNoStation ? nullptr : station(rl.claimant);
-  if (c != nullptr && c->alive && rl.claimant != q.station) {
+  if (c != nullptr && c->alive && rl.claimant != q.station && ctx.sim_time_ns <= rl.expires_ns) {
     // The relief: straight to the waiting claimant, no tick without a holder.
+    last_relief_[static_cast<size_t>(r)] = ReliefRecord{q.station, rl.claimant, rl.asked_ns, ctx.sim_time_ns};
     set_holder(r, rl.claimant);
     Station* cs = station(rl.claimant);
     cs->last_claim_role = static_cast<uint8_t>(r);
@@ -529,8 +538,16 @@ void Arbiter::hash_state(StateHasher& h) const noexcept {
   for (StationId s : holder_) h.u64(s);
   for (const auto& r : relief_) {
     h.u64(r.claimant);
+    h.i64(r.asked_ns);
     h.i64(r.expires_ns);
   }
+  for (const auto& r : last_relief_) {
+    h.u64(r.from);
+    h.u64(r.to);
+    h.i64(r.asked_ns);
+    h.i64(r.granted_ns);
+  }
+  h.u64(reliefs_expired_);
   for (size_t i = 0; i < station_count_; ++i) {
     const Station& s = stations_[i];
     h.u64(s.id);

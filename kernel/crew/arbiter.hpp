@@ -22,9 +22,13 @@
 //    arrival): two stations racing for a free role in one tick: the lower id wins, live
 //    and in every replay. A claim on a held role is refused naming the holder
 //    (crew.role_held) unless the holder is station 0 (the scenario station always stands
-//    relieved) or lost; it stays pending for relief_timeout_s, and if the holder releases
-//    the role meanwhile it passes straight to the claimant (a relief: no tick without a
-//    holder). The station holding OOD may assign any role to any station (kAssign).
+//    relieved) or lost; it stays pending for relief_timeout_s (default 5 s), and if the
+//    holder releases the role meanwhile it passes straight to the claimant (a relief: no
+//    tick without a holder). A pending request is never granted after it expired (counted:
+//    reliefs_expired), and a later claim by another station does not displace a pending
+//    one (the first to ask is relieved first; the same station asking again renews its
+//    request). A relief granted names who asked and when (last_relief). The station
+//    holding OOD may assign any role to any station (kAssign).
 //  - A station whose last authenticated message is older than heartbeat_timeout_s is lost:
 //    its roles are freed, the console-lost alarm is raised.
 //  - A control input labelled role R from station S: refused whole (crew.not_holder)
@@ -104,6 +108,17 @@ class Arbiter final : public Component {
   void watch_io_alarms(const IoAlarms* a) noexcept { io_alarms_ = a; }
   [[nodiscard]] uint64_t stations_lost() const noexcept { return stations_lost_; }
   [[nodiscard]] uint64_t handovers() const noexcept { return handovers_; }
+  // Relief requests that expired before the holder released the role.
+  [[nodiscard]] uint64_t reliefs_expired() const noexcept { return reliefs_expired_; }
+  // The last relief of a role: who held it, who asked and when, when it was granted
+  // (from == kNoStation: none yet).
+  struct ReliefRecord {
+    StationId from = kNoStation;
+    StationId to = kNoStation;
+    int64_t asked_ns = 0;
+    int64_t granted_ns = 0;
+  };
+  [[nodiscard]] const ReliefRecord& last_relief(Role r) const noexcept { return last_relief_[static_cast<size_t>(r)]; }
   // Ticks on which no station held Helmsman (the autohelm steered).
   [[nodiscard]] uint64_t ticks_helm_free() const noexcept { return ticks_helm_free_; }
   [[nodiscard]] uint64_t ticks_autohelm() const noexcept { return ticks_autohelm_; }
@@ -131,6 +146,7 @@ class Arbiter final : public Component {
   };
   struct Relief {
     StationId claimant = kNoStation;
+    int64_t asked_ns = 0;
     int64_t expires_ns = 0;
   };
 
@@ -171,6 +187,7 @@ class Arbiter final : public Component {
 
   std::array<StationId, kRoleCount> holder_{};
   std::array<Relief, kRoleCount> relief_{};
+  std::array<ReliefRecord, kRoleCount> last_relief_{};
   std::array<Request, kMaxRequests> requests_{};
   size_t request_count_ = 0;
   std::array<CrewMessage, kMaxControls> controls_{};
@@ -185,6 +202,7 @@ class Arbiter final : public Component {
   StationId lost_station_ = kNoStation;
   uint64_t stations_lost_ = 0;
   uint64_t handovers_ = 0;
+  uint64_t reliefs_expired_ = 0;
   uint64_t ticks_helm_free_ = 0;
   uint64_t ticks_autohelm_ = 0;
   int64_t now_ns_ = 0;

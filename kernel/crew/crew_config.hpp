@@ -20,7 +20,7 @@ struct CrewConfig {
   bool bench_mode = false;
   RoleSet scenario_roles = RoleSet::all();  // what station 0 holds at start
   double heartbeat_timeout_s = 1.0;
-  double relief_timeout_s = 30.0;
+  double relief_timeout_s = 5.0;   // a refused claim stays a relief request this long
   double alarm_hold_s = 2.0;               // inputs-refused alarm stays on this long
   double scenario_heartbeat_period_s = 0.2;  // scenario stations' heartbeats (loader)
   std::array<double, 9> eot_speeds_kn{0, 2.96, 5.92, 9.87, 14.81, 19.75, -2.96, -5.92, -9.87};  // bell -> kn (SSN)

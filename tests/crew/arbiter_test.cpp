@@ -183,6 +183,51 @@ TEST(CrewArbiter, ReliefHandsHelmOverWithNoGap) {
   UNSIGNED_LONGS_EQUAL(1, rig.count("crew.not_holder"));
 }
 
+// Issue 15 item 12: a claim refused long ago was granted on release (one slot, overwritten
+// by the latest refused claim, 30 s). A request expires after relief_timeout_s; a later
+// claim by another station does not displace a pending one; the relief names who asked
+// and when.
+TEST(CrewArbiter, StaleClaimExpiresAndALaterClaimDoesNotDisplaceAPendingOne) {
+  CrewRig rig({1, 2, 3});  // 50 Hz: 1 tick = 20 ms
+  rig.cfg.relief_timeout_s = 1.0;
+  rig.add(1, rig.claim(1, {Role::kHelmsman}));
+  rig.add(10, rig.claim(3, {Role::kHelmsman}));   // refused, pending until tick 60
+  rig.add(100, rig.claim(2, {Role::kHelmsman}));  // refused, pending (3's expired)
+  rig.add(105, rig.claim(3, {Role::kHelmsman}));  // refused, does not displace station 2
+  rig.add(120, rig.claim(1, {Role::kHelmsman}, MessageType::kRelease));
+  rig.heartbeats(1, 2, 200);
+  rig.heartbeats(2, 2, 200);
+  rig.heartbeats(3, 2, 200);
+  rig.sort_script();
+  rig.start();
+  rig.run(130);
+  LONGS_EQUAL(2, rig.arb->holder(Role::kHelmsman));
+  UNSIGNED_LONGS_EQUAL(3, rig.count("crew.role_held"));
+  UNSIGNED_LONGS_EQUAL(1, rig.arb->reliefs_expired());
+  UNSIGNED_LONGS_EQUAL(0, rig.arb->ticks_helm_free());
+  const auto& rr = rig.arb->last_relief(Role::kHelmsman);
+  LONGS_EQUAL(1, rr.from);
+  LONGS_EQUAL(2, rr.to);
+  CHECK(rr.asked_ns < rr.granted_ns);
+  LONGS_EQUAL(20, (rr.granted_ns - rr.asked_ns) / 20'000'000);  // asked at tick 100, granted at 120
+}
+
+TEST(CrewArbiter, AnExpiredClaimIsNotGrantedOnRelease) {
+  CrewRig rig({1, 2});
+  rig.cfg.relief_timeout_s = 1.0;
+  rig.add(1, rig.claim(1, {Role::kHelmsman}));
+  rig.add(10, rig.claim(2, {Role::kHelmsman}));  // refused; expires 50 ticks later
+  rig.add(100, rig.claim(1, {Role::kHelmsman}, MessageType::kRelease));
+  rig.heartbeats(1, 2, 200);
+  rig.heartbeats(2, 2, 200);
+  rig.sort_script();
+  rig.start();
+  rig.run(110);
+  LONGS_EQUAL(kNoStation, rig.arb->holder(Role::kHelmsman));  // not station 2: it asked 1.8 s ago
+  UNSIGNED_LONGS_EQUAL(1, rig.arb->reliefs_expired());
+  LONGS_EQUAL(kNoStation, rig.arb->last_relief(Role::kHelmsman).from);
+}
+
 TEST(CrewArbiter, ReleaseAndClaimInOneTickHandOverEitherOrder) {
   for (int order = 0; order < 2; ++order) {
     CrewRig rig({1, 2});

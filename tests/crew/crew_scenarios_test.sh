@@ -96,10 +96,10 @@ if run crew_auth_refusals; then
     '(c["controls"]["ordered_course_deg"] == 30 and c["holders"]["ood"] == 1, "ordered_course %s" % c["controls"]["ordered_course_deg"])'
 fi
 
-# 4. A relief hands the helm over with no gap in ownership.
+# 4. A relief hands the helm over with no gap in ownership; a stale claim is never granted.
 if run crew_relief; then
-  judge crew_relief "helm passes from station 1 to station 2 with no tick unowned" \
-    '(c["holders"]["helmsman"] == 2 and c["helm_free_ticks"] == 0 and c["autohelm_ticks"] == 0 and c["handovers"] == 2 and rej.get("crew.role_held") == 1, "holders %s helm_free_ticks %s autohelm_ticks %s handovers %s rejected %s" % (c["holders"], c["helm_free_ticks"], c["autohelm_ticks"], c["handovers"], rej))'
+  judge crew_relief "helm passes from station 1 to station 2 (the first pending request, not a stale or later one) with no tick unowned" \
+    '(c["holders"]["helmsman"] == 2 and c["helm_free_ticks"] == 0 and c["autohelm_ticks"] == 0 and c["handovers"] == 2 and rej.get("crew.role_held") == 3 and c["reliefs_expired"] == 1 and c["reliefs"]["helmsman"]["to"] == 2 and abs(c["reliefs"]["helmsman"]["asked_at_s"] - 30) < 1e-3, "holders %s helm_free_ticks %s autohelm_ticks %s handovers %s rejected %s reliefs %s expired %s" % (c["holders"], c["helm_free_ticks"], c["autohelm_ticks"], c["handovers"], rej, c.get("reliefs"), c.get("reliefs_expired")))'
   judge crew_relief "the new helmsman steers" '(c["controls"]["rudder_deg"] == 3, "rudder %s" % c["controls"]["rudder_deg"])'
 fi
 
