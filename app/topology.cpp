@@ -78,12 +78,25 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   // sends (kernel/crew/scenario_crew). A replay takes them from the input log instead.
   if (opt.mode != Mode::kReplay && opt.scenario) {
     kernel::crew::ScenarioCrew sc = opt.scenario->crew;
+    // An event (periscope_mark, torpedo_fire, ...) acts on its rising edge, as a console's
+    // button does: pressed in the order's tick, released by the same station one tick later,
+    // so the next order of the same event acts again (it did not: the field stayed at 1).
+    const double tick_s = 1.0 / cfg.kernel.rate_hz;
     for (const auto& o : opt.scenario->orders) {
       kernel::crew::ScenarioCrewOrder co = o.crew;
       co.t_s = o.t_s;
       co.line = o.line;
       for (const auto& [f, v] : o.fields) co.fields.push_back({f, v});
+      kernel::crew::ScenarioCrewOrder release = co;
+      release.fields.clear();
+      release.tamper = kernel::crew::Tamper::kNone;
+      release.replay_at_s.clear();
+      release.t_s = o.t_s + tick_s;
+      for (const auto& [f, v] : o.fields) {
+        if (kernel::kFields[static_cast<size_t>(f)].kind == kernel::FieldKind::kEvent) release.fields.push_back({f, 0.0});
+      }
       sc.orders.push_back(std::move(co));
+      if (!release.fields.empty() && release.t_s <= opt.scenario->duration_s) sc.orders.push_back(std::move(release));
     }
     std::vector<kernel::crew::TimedInput> timed;
     std::string err;
