@@ -21,6 +21,8 @@
 namespace keel::app {
 
 extern const char* const kEmbeddedConfig;
+// config/demo.toml (mk/embed.mk): the scenario whose [[contacts]] keel run --demo uses.
+extern const char* const kEmbeddedDemo;
 
 // [world]: the NED origin every NED position in Keel is about (kernel/ownship.hpp).
 struct WorldConfig {

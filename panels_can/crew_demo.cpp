@@ -20,21 +20,50 @@ DemoStep claim(double t, uint8_t st, uint8_t role, const char* say) {
 DemoStep set(double t, uint8_t st, Field f, double v, const char* say = "") {
   return {t, st, DemoAction::kSet, 0, f, v, say};
 }
+DemoStep press(double t, uint8_t st, Field f, const char* say = "") {
+  return {t, st, DemoAction::kPress, 0, f, 0, say};
+}
+DemoStep train(double t, uint8_t tracker, const char* say) {
+  return {t, kOod, DemoAction::kTrainScope, 0, Field::kPeriscopeAzimuthDeg, static_cast<double>(tracker), say};
+}
 
-// Starts at 50 m, course 000, 8 kn (keel run --demo's initial state).
+// Starts at 50 m, course 000, 8 kn (keel run --demo's initial state); the merchant of
+// config/demo.toml is 7 km to the north-east, heading south-west at 10 kn.
 const DemoStep kScript[] = {
     claim(0.5, kOod, kRoleOod, "OOD (station 1) takes the deck"),
     claim(0.7, kHelm, kRoleHelm, "Helmsman (station 2) takes the helm"),
     claim(0.9, kWeap, kRoleWeapons, "Weapons Officer (station 3) takes the weapons panel"),
-    set(3.0, kOod, Field::kOrderedDepthM, 18.0, "OOD: make your depth 18 m, periscope depth"),
+    set(3.0, kOod, Field::kOrderedDepthM, 14.0, "OOD: make your depth 14 m, periscope depth"),
     set(3.0, kOod, Field::kOrderedCourseDeg, 90.0, "OOD: steer course 090"),
     set(3.0, kOod, Field::kOrderedSpeedKn, 9.87, "OOD: ahead standard (9.9 kn)"),
     {4.0, kHelm, DemoAction::kHelmFollows, 0, Field::kRudderDeg, 0,
-     "Helmsman: 18 m, 090, ahead standard, aye (follows the orders by hand)"},
-    set(200.0, kOod, Field::kOrderedCourseDeg, 45.0, "OOD: come left, steer 045"),
-    set(330.0, kOod, Field::kOrderedDepthM, 60.0, "OOD: make your depth 60 m"),
-    set(330.0, kOod, Field::kOrderedCourseDeg, 180.0, "OOD: steer 180"),
-    {540.0, 0, DemoAction::kSay, 0, Field::kRudderDeg, 0,
+     "Helmsman: 14 m, 090, ahead standard, aye (follows the orders by hand)"},
+    set(145.0, kOod, Field::kOrderedSpeedKn, 5.92, "OOD: ahead two thirds (5.9 kn): slow for the periscope"),
+    set(150.0, kOod, Field::kPeriscope, 1.0, "OOD: up periscope"),
+    set(150.0, kOod, Field::kPeriscopeZoom, 1.0, "OOD: high power (6x, 8 deg field)"),
+    set(155.0, kWeap, Field::kTube, 1.0),
+    press(155.0, kWeap, Field::kTubeFlood, "Weapons: flood tube 1"),
+    train(170.0, 1, "OOD: sonar holds a contact (tracker 1): train the scope down its bearing"),
+    press(172.0, kOod, Field::kPeriscopeMark, "OOD: bearing, range... mark! (stadimeter on the masthead)"),
+    press(185.0, kWeap, Field::kTubeDoorOpen, "Weapons: open the muzzle door, tube 1"),
+    train(200.0, 1, ""),
+    press(202.0, kOod, Field::kPeriscopeMark, "OOD: mark! (second observation)"),
+    train(230.0, 1, ""),
+    press(232.0, kOod, Field::kPeriscopeMark, "OOD: mark! (third)"),
+    train(260.0, 1, ""),
+    press(262.0, kOod, Field::kPeriscopeMark, "OOD: mark! (fourth)"),
+    train(290.0, 1, ""),
+    press(292.0, kOod, Field::kPeriscopeMark, "OOD: mark! (fifth)"),
+    press(300.0, kOod, Field::kSolutionSend, "OOD: the solution is good: send it to fire control"),
+    set(302.0, kWeap, Field::kTorpedoAim, 1.0, "Weapons: aim on the TDC, 55 kn, 10 m"),
+    set(302.0, kWeap, Field::kTorpedoSpeedKn, 55.0),
+    set(302.0, kWeap, Field::kTorpedoDepthM, 10.0),
+    press(306.0, kWeap, Field::kTorpedoFire, "Weapons: fire tube 1!"),
+    set(480.0, kOod, Field::kPeriscope, 0.0, "OOD: down periscope"),
+    set(482.0, kOod, Field::kOrderedDepthM, 60.0, "OOD: make your depth 60 m"),
+    set(482.0, kOod, Field::kOrderedCourseDeg, 180.0, "OOD: steer 180"),
+    set(482.0, kOod, Field::kOrderedSpeedKn, 9.87, "OOD: ahead standard"),
+    {660.0, 0, DemoAction::kSay, 0, Field::kRudderDeg, 0,
      "end of the script: the crew holds 60 m, 180 (Ctrl-C for the summary)"},
 };
 
@@ -134,6 +163,16 @@ size_t DemoCrew::poll(int64_t now_ms, std::span<hal::CanFrame> out) noexcept {
         break;
       case DemoAction::kSay:
         break;
+      case DemoAction::kTrainScope: {
+        const MasterView& m = e.master();
+        const auto k = static_cast<size_t>(s.value) - 1;
+        if (k < m.trackers.size() && m.trackers[k].held) {
+          double rel = std::fmod(m.trackers[k].bearing_deg - m.course_deg, 360.0);
+          if (rel < 0) rel += 360.0;
+          e.set(Field::kPeriscopeAzimuthDeg, rel);
+        }
+        break;
+      }
     }
   }
   if (follow_) helmsman(now_ms);

@@ -3,9 +3,9 @@
 // (the protocol side of keel-console: the same encoder, the same SecOC signing with the
 // station's key), so what reaches Keel is exactly what three physical consoles send:
 //
-//   station 1  Officer of the Deck   OodOrders, OodBallast, OodPeriscope, heartbeats
+//   station 1  Officer of the Deck   OodOrders, OodBallast, OodPeriscope, OodTma, heartbeats
 //   station 2  Helmsman              HelmSurfaces, HelmThrottle, heartbeats
-//   station 3  Weapons Officer       WeaponsTorpedo, WeaponsMissile, heartbeats
+//   station 3  Weapons Officer       WeaponsTorpedo, WeaponsMissile, the tube and TDC orders, heartbeats
 //
 // The script (kDemoScript) is a list of timed steps: claims, settings and momentary presses
 // on one console, each with the line a narrator prints. From the step that says so, the
@@ -18,6 +18,11 @@
 //   telegraph    = the bell whose speed (crew eot_speeds_kn) is nearest the ordered speed
 // (signs of the generic SSN: positive rudder turns to starboard, positive stern planes dive;
 // rates are differences of successive readings, as a person watching the gauges judges them).
+// The attack: at periscope depth the OOD raises the scope at high power, trains it down the
+// sonar tracker's bearing and marks the contact (bearing and stadimeter range), five times,
+// then sends the target motion analysis solution to fire control; the Weapons Officer floods
+// tube 1, opens its door, aims on the TDC and fires. The contact comes from the demo's
+// scenario (config/demo.toml, compiled in); nobody is told its course, speed or range.
 //
 // Time is a parameter (now_ms since the demo began); nothing here reads a clock, blocks or
 // allocates after construction. The live runner (app/demo_crew.hpp) puts the frames on a CAN
@@ -49,6 +54,8 @@ enum class DemoAction : uint8_t {
   kPress,        // the station presses the momentary `field`
   kHelmFollows,  // from now on the Helmsman follows the OOD's orders
   kSay,          // narration only
+  kTrainScope,   // the OOD trains the periscope onto tracker `value`'s bearing (MsTracker),
+                 // relative to the course his console shows (MsNav); nothing when it is not held
 };
 
 struct DemoStep {

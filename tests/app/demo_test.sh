@@ -6,12 +6,13 @@
 #    summary and the input log's path; `keel replay` of that log gives the same state_hash;
 #    the crew (stations 1, 2, 3) holds its roles with nothing refused; the run directory is
 #    0700 and its key file 0600, with fresh keys every run (no compiled-in secret);
-#  - batch: the Helmsman brings her to the OOD's 18 m and 090, then 045 (numbers below);
+#  - batch: the Helmsman brings her to the OOD's 14 m and 090; the OOD marks the merchant
+#    through the periscope and sends the solution; the Weapons Officer's torpedo hits it;
 #  - a rig configuration without the operator's key file still refuses consoles.
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/../lib/tap.sh"
-plan 27  # 17 shell checks, 7 from the batch block, 3 for the rig
+plan 30  # 17 shell checks, 10 from the batch block, 3 for the rig
 . "$here/../panels_can/can_lib.sh"
 keel=${KEEL_BIN:?}/keel
 tmp=$(mktemp -d /tmp/keel-demo.XXXXXX)
@@ -62,7 +63,7 @@ check "banner says how to attach keel-console (station 4, the run's key file)" \
   grep -q -- "keel-console --can cannelloni:127.0.0.1:$p2:$p1 --station 4 --role all --key-file $tmp/run/crew-keys.toml" "$tmp/live.err"
 check "banner says how to attach keel-listen" grep -q "keel-listen --topic vehicle_state" "$tmp/live.err"
 check "banner names the DIS destination 127.0.0.1:3000" grep -q "DIS Entity State PDUs to 127.0.0.1:3000" "$tmp/live.err"
-check "the OOD's orders are narrated" grep -q "OOD: make your depth 18 m" "$tmp/live.err"
+check "the OOD's orders are narrated" grep -q "OOD: make your depth 14 m" "$tmp/live.err"
 check "the input log path is printed at the end" grep -q "keel replay $tmp/run/input.keellog" "$tmp/live.err"
 check "summary: crew holders OOD 1, helm 2, weapons 3" test "$(last_json "$tmp/live.out" 'd["crew"]["holders"]')" = "{'helmsman': 2, 'ood': 1, 'weapons': 3}"
 check "summary: nothing refused ($(last_json "$tmp/live.out" 'd["rejected"]'))" test "$(last_json "$tmp/live.out" 'sum(d["rejected"].values())')" -eq 0
@@ -83,10 +84,13 @@ rc=$?
 check "keel batch --demo exits 0 (rc $rc)" test "$rc" -eq 0
 check "fresh keys every run (no compiled-in secret)" \
   test "$(grep '^key' "$tmp/run/crew-keys.toml" | md5sum)" != "$(grep '^key' "$tmp/batch/crew-keys.toml" | md5sum)"
-# What the OOD orders and the Helmsman does (panels_can/crew_demo.cpp): 18 m, 090 at t = 3 s;
-# 045 at 200 s; 60 m, 180 at 330 s. The SSN turns at about 0.6 deg/s on 20 deg of rudder
-# and rises at about 0.4 m/s at 7 deg of pitch, so by 200 s she is at periscope depth and
-# near 090, by 330 s on 045; a hand helmsman keeps depth within a couple of metres.
+# What the OOD orders and the Helmsman does (panels_can/crew_demo.cpp): 14 m (periscope
+# depth of the SSN's [periscope]), 090 at t = 3 s; two thirds at 145 s; the attack from 150 s
+# (scope up, five marks 170-292 s, solution sent at 300 s, tube 1 fired at 306 s); 60 m, 180,
+# standard at 482 s. The SSN turns at about 0.6 deg/s on 20 deg of rudder and rises at about
+# 0.4 m/s at 7 deg of pitch, so by 200 s she is at periscope depth and near 090; a hand
+# helmsman keeps depth within a couple of metres. The merchant (config/demo.toml) steers 225
+# at 10 kn: the crew's solution is built from its marks and sonar bearings only.
 tap_run /usr/bin/python3 - "$tmp/demo.csv" "$tmp/batch.out" <<'PY'
 import csv, json, sys
 r = [{k: float(v) for k, v in x.items()} for x in csv.DictReader(open(sys.argv[1]))]
@@ -95,16 +99,28 @@ def at(t): return min(r, key=lambda x: abs(x["t_s"] - t))
 def ang(a, b): return abs((a - b + 180) % 360 - 180)
 def check(ok, what): print(("ok - " if ok else "not ok - ") + what)
 check(ang(at(200)["heading_deg"], 90) < 3, "batch demo: on 090 by 200 s (%.1f)" % at(200)["heading_deg"])
-check(ang(at(330)["heading_deg"], 45) < 3, "batch demo: on 045 by 330 s (%.1f)" % at(330)["heading_deg"])
-seg = [x for x in r if 150 <= x["t_s"] <= 330]
-dev = max(abs(x["depth_m"] - 18) for x in seg)
-check(dev < 3, "batch demo: within 3 m of periscope depth 18 m from 150 s to 330 s (max %.1f)" % dev)
+leg = max(ang(x["heading_deg"], 90) for x in r if 200 <= x["t_s"] <= 480)
+check(leg < 5, "batch demo: holds 090 through the attack, 200-480 s (worst %.1f deg off)" % leg)
+seg = [x for x in r if 150 <= x["t_s"] <= 480]
+dev = max(abs(x["depth_m"] - 14) for x in seg)
+check(dev < 2.5, "batch demo: within 2.5 m of periscope depth 14 m from 150 s to 480 s (max %.1f)" % dev)
 top = min(x["depth_m"] for x in r)
-check(top > 15, "batch demo: never shallower than 15 m (%.1f)" % top)
-check(at(540)["depth_m"] > 55, "batch demo: going down to 60 m after 330 s (%.1f at 540 s)" % at(540)["depth_m"])
+check(top > 11, "batch demo: never shallower than 11 m: the sail stays under (%.1f)" % top)
+check(at(660)["depth_m"] > 50, "batch demo: going down to 60 m after 482 s (%.1f at 660 s)" % at(660)["depth_m"])
 check(d["crew"]["holders"] == {"helmsman": 2, "ood": 1, "weapons": 3} and sum(d["rejected"].values()) == 0,
       "batch demo: crew 1/2/3, nothing refused (%s)" % d["rejected"])
 check(d["allocs_after_freeze"] == 0, "batch demo: allocs_after_freeze = 0 (%d)" % d["allocs_after_freeze"])
+sn = d.get("sensors", {})
+check(sn.get("marks") == 5 and sum(sn.get("mark_refusals", {}).values()) == 0,
+      "batch demo: five periscope marks, none refused (%s)" % sn.get("marks"))
+sent = sn.get("sent") or {}
+check(bool(sent.get("converged")) and ang(sent.get("course_deg", 0), 225) < 10 and abs(sent.get("speed_kn", 0) - 10) < 2,
+      "batch demo: the solution sent to fire control: course %.1f (true 225), %.1f kn (true 10)"
+      % (sent.get("course_deg", -1), sent.get("speed_kn", -1)))
+det = d.get("weapons", {}).get("detonations", [])
+check(len(det) == 1 and det[0]["result"] == "entity_impact" and det[0]["target"] == "MERCHANT"
+      and d["weapons"]["fire_control"]["solution_source"] == "sensors",
+      "batch demo: tube 1's torpedo, aimed on the sensors' solution, hits the merchant (%s)" % det)
 PY
 
 # --- a rig configuration without the operator's key file still refuses consoles ----------

@@ -434,6 +434,14 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
     if (mode == keel::app::Mode::kBatch && o.duration_s <= 0) {
       o.duration_s = keel::panels_can::demo_script().back().t_s;
     }
+    // The demo's world: the contacts of config/demo.toml (compiled in), nothing else of it.
+    scenario = keel::config::load_scenario(keel::app::kEmbeddedDemo, "config/demo.toml (embedded)", diag);
+    if (!scenario) {
+      std::cerr << diag.text() << '\n';
+      return code(ExitCode::kBadConfiguration);
+    }
+    scenario->orders.clear();
+    scenario->checks = {};
   }
   CheckJob check;
   if (o.check) {
