@@ -11,7 +11,9 @@
 #include "app/scripted_ownship.hpp"
 #include "kernel/clock.hpp"
 #include "kernel/kernel.hpp"
+#include "kernel/weapons/weapons.hpp"
 #include "net/dis/dis_component.hpp"
+#include "net/dis/dis_weapons.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -561,4 +563,56 @@ TEST(DisComponent, GenuineReorderingIsStillRefused) {
   CHECK(e != nullptr);
   LONGS_EQUAL(1, o.dis->stats().out_of_order);
   LONGS_EQUAL(2, e->updates);
+}
+
+// Issue 10: a Detonation from another simulation within lethal range of the own ship is
+// counted by the weapons, sets the own ship's damage appearance (sent at once) and an alarm;
+// one far away is counted only.
+TEST(DisComponent, RemoteDetonationNearOwnShipSetsDamageAppearance) {
+  Sim sim(config(42), straight(0, 0));
+  keel::kernel::weapons::WeaponsConfig wc;
+  wc.enabled = true;
+  wc.own_lethal_m = 50;
+  keel::kernel::ControlState ctl;
+  DisWeapons net(*sim.dis, kOrigin);
+  keel::kernel::weapons::WeaponsComponent w(wc, ctl, sim.own, nullptr, nullptr, &net, nullptr, nullptr,
+                                             sim.k.rejections());
+  sim.k.add_component(&w);
+  auto det_at = [](const dynamics::Vec3& ned) {
+    Detonation d;
+    d.header.exercise = 5;
+    d.firing = {50, 60, 1};
+    d.target = {7, 11, 42};
+    d.munition = {50, 60, 900};
+    d.event = {50, 60, 3};
+    const dynamics::Vec3 e = kOrigin.ecef_from_ned(ned);
+    d.location_m = {e.x(), e.y(), e.z()};
+    d.descriptor = {{2, 7, 222, 1, 1, 0, 0}, 1000, 3000, 1, 0};
+    d.result = 5;
+    return bytes_of(d);
+  };
+  sim.source.add(5, det_at({0, 800, 40}));  // 800 m off: counted, no damage
+  sim.source.add(20, det_at({1, 5, 40}));   // beside the own ship (4 m/s north, 40 m deep)
+  sim.k.freeze();
+  sim.ticks(10);
+  UNSIGNED_LONGS_EQUAL(1, w.remote_detonations());
+  UNSIGNED_LONGS_EQUAL(0, w.own_hits());
+  sim.ticks(15);
+  UNSIGNED_LONGS_EQUAL(2, w.remote_detonations());
+  UNSIGNED_LONGS_EQUAL(1, w.own_hits());
+  CHECK((w.readout().alarms & keel::kernel::weapons::kAlarmOwnShipHit) != 0);
+  UNSIGNED_LONGS_EQUAL(3, w.readout().damage);
+  // The own ship's last Entity State shows damage = destroyed (general appearance bits 3-4).
+  EntityState last;
+  bool found = false;
+  for (size_t i = sim.sink.count(); i-- > 0;) {
+    const auto d = sim.sink.get(i);
+    if (d[2] != 1) continue;
+    CHECK(decode(d, last) == Error::kOk);
+    found = true;
+    break;
+  }
+  CHECK(found);
+  UNSIGNED_LONGS_EQUAL(3, (last.appearance >> 3) & 3u);
+  UNSIGNED_LONGS_EQUAL(2, sim.dis->stats().detonation_received);
 }
