@@ -158,7 +158,7 @@ def main():
 
     # --- Google Benchmark cases and their floors (CPU time, medians of 5) ---------------------
     g = gbench(bin_dir, "BM_Floor|BM_DynamicsSsnRk4Step$|BM_DisEntityState|BM_DisDeadReckon10kEntitiesPerTick/4|"
-                        "BM_CanDecodeAuthPerFrame")
+                        "BM_CanDecodeAuthPerFrame|BM_Weapons32InFlightTick")
     def ns(name):
         return g[name]["cpu_ns"] if name in g else None
     swap = ns("BM_FloorByteSwapCopy144")
@@ -171,6 +171,11 @@ def main():
         ns("BM_FloorPlainLoop10k")
     put("dr_10k_us", v / 1e3 if v else None, "us", "plain loop over the same 10,000 arrays",
         f / 1e3 if f else None, v / f if v and f else None, "<= 3")
+    v = ns("BM_Weapons32InFlightTick")
+    allocs = g.get("BM_Weapons32InFlightTick", {}).get("allocs_per_tick")
+    put("weapons_32_in_flight_tick_us", v / 1e3 if v else None, "us CPU per tick", "the 50 Hz tick budget (20 ms)",
+        20000.0, (v / 1e3) / 20000.0 if v else None, "<= 0.05",
+        note=f"one weapons step with 32 weapons in flight against 16 contacts; allocs per tick {allocs}")
     can = g.get("BM_CanDecodeAuthPerFrame/iterations:2000") or next(
         (b for n, b in g.items() if n.startswith("BM_CanDecodeAuthPerFrame")), None)
     cmac = ns("BM_FloorAesCmac16")
