@@ -12,6 +12,7 @@
 #include "net/dis/udp_transport.hpp"
 
 #include "kernel/scenario_source.hpp"
+#include "kernel/triggered_source.hpp"
 
 namespace keel::app {
 
@@ -93,6 +94,24 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     entries.reserve(timed.size());
     for (auto& ti : timed) entries.push_back({ti.at_ns, ti.kind, std::move(ti.bytes)});
     t->sources_.push_back(std::make_unique<kernel::ScenarioSource>(std::move(entries)));
+    // Triggered orders (`when`): station 0's kOrder inputs, pushed when own-ship state
+    // reaches each condition (kernel/triggered_source.hpp).
+    static_assert(static_cast<int>(kernel::Trigger::kAfterS) == static_cast<int>(config::TriggerKind::kAfterS) &&
+                  static_cast<int>(kernel::Trigger::kHeadingChangeDeg) ==
+                      static_cast<int>(config::TriggerKind::kHeadingChangeDeg));
+    if (!opt.scenario->triggered.empty()) {
+      std::vector<kernel::TriggeredSource::Entry> chain;
+      for (const auto& tr : opt.scenario->triggered) {
+        kernel::TriggeredSource::Entry e;
+        e.when = static_cast<kernel::Trigger>(tr.order.when);
+        e.value = tr.order.when_value;
+        e.after_timed = tr.after_timed;
+        e.armed_at_ns = static_cast<int64_t>(std::llround(tr.armed_at_s * 1e9));
+        e.bytes = config::encode_scenario_order(tr.order);
+        chain.push_back(std::move(e));
+      }
+      t->sources_.push_back(std::make_unique<kernel::TriggeredSource>(std::move(chain), t->ownship_));
+    }
   }
   for (auto& s : t->sources_) t->kernel_->add_source(s.get());
 

@@ -1,6 +1,7 @@
 #include "config/scenario.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <regex>
 
 #include "kernel/crew/wire.hpp"
@@ -44,10 +45,31 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
     if (sea->has("gamma")) sc.sea.emplace_back("gamma", sea->number("gamma", 1.0, 7.0));
     sea->finish();
   }
+  bool previous_timed = true;
+  double previous_t_s = 0.0;
   for (auto& o : root.tables("orders")) {
     ScenarioOrder ord;
     ord.line = o.line();
-    ord.t_s = o.number("t_s", 0.0, sc.duration_s);
+    if (o.has("when")) {
+      if (o.has("t_s")) o.error("t_s", "an order has t_s or when, not both");
+      if (auto w = o.table("when")) {
+        size_t n = 0;
+        for (size_t k = 1; k < std::size(kTriggerNames); ++k) {
+          if (!w->has(kTriggerNames[k])) continue;
+          ++n;
+          ord.when = static_cast<TriggerKind>(k);
+          const double lim = ord.when == TriggerKind::kAfterS ? sc.duration_s : 1e6;
+          ord.when_value = w->number(kTriggerNames[k], ord.when == TriggerKind::kAfterS ? 0.0 : -lim, lim);
+        }
+        if (n != 1) {
+          o.error("when", "needs exactly one condition: heading_change_deg, pitch_deg, depth_m, "
+                          "depth_change_m, speed_mps, yaw_rate_dps or after_s");
+        }
+        w->finish();
+      }
+    } else {
+      ord.t_s = o.number("t_s", 0.0, sc.duration_s);
+    }
     for (const auto& fi : kernel::kFields) {
       if (!o.has(fi.name)) continue;
       double v = 0;
@@ -76,7 +98,18 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
     }
     kernel::crew::read_order_crew_keys(o, ord.crew);
     o.finish();
-    sc.orders.push_back(std::move(ord));
+    if (ord.when != TriggerKind::kNone) {
+      if (ord.crew.station != kernel::crew::kScenarioStation) {
+        o.error("station", "a triggered order (when) is station 0's (the scenario's own); "
+                           "crew stations' orders are timed");
+      }
+      sc.triggered.push_back({ord, previous_timed, previous_t_s});
+      previous_timed = false;
+    } else {
+      previous_timed = true;
+      previous_t_s = ord.t_s;
+      sc.orders.push_back(std::move(ord));
+    }
   }
   kernel::crew::read_claims_and_faults(root, sc.crew);
   read_scenario_checks(root, file, sc.duration_s, sc.checks);

@@ -15,6 +15,18 @@
 //   rudder_deg = 20                        # control fields by name (kernel/control_fields.hpp):
 //   eot = "ahead_full"                     # numbers in range, booleans, enum names,
 //   blow = true                            # events as true
+//   [[orders]]                             # a triggered order: instead of t_s,
+//   when = { heading_change_deg = 10 }     # fires in the first tick after the condition
+//   rudder_deg = -10                       # first holds (below)
+//
+// Triggered orders (`when`, issue 14): each is armed when the entry before it in the
+// file has fired (a timed entry at its t_s), and fires in the drain phase of the first
+// tick whose own-ship state (the previous tick's) has reached the value: the quantity
+// crosses it from the side it was on when the order was armed (so a zig-zag's
+// `heading_change_deg = -10` after `= 10` waits for the swing back). One condition each:
+//   heading_change_deg   heading minus the heading at the start, unwrapped (540 = 1.5 turns)
+//   pitch_deg, depth_m, depth_change_m (from the start), speed_mps, yaw_rate_dps
+//   after_s              seconds after the previous entry fired (always "reached")
 //
 // Each [[orders]] entry becomes one kOrder v1 input (station 0, no role) that a scenario
 // InputSource pushes in the drain phase of the first tick starting at or after t_s; it is
@@ -34,8 +46,25 @@
 
 namespace keel::config {
 
+// The condition of a triggered order (`when`).
+enum class TriggerKind : uint8_t {
+  kNone = 0,  // a timed order (t_s)
+  kHeadingChangeDeg,
+  kPitchDeg,
+  kDepthM,
+  kDepthChangeM,
+  kSpeedMps,
+  kYawRateDps,
+  kAfterS,
+};
+inline constexpr const char* kTriggerNames[] = {"",        "heading_change_deg", "pitch_deg",
+                                                "depth_m", "depth_change_m",     "speed_mps",
+                                                "yaw_rate_dps", "after_s"};
+
 struct ScenarioOrder {
-  double t_s = 0;
+  double t_s = 0;             // timed: when it fires; triggered: unused (0)
+  TriggerKind when = TriggerKind::kNone;
+  double when_value = 0;
   uint32_t line = 0;
   std::vector<std::pair<kernel::Field, double>> fields;
   // Crew keys of the entry (station, role, tamper, replay_at_s; kernel/crew/scenario_crew.hpp).
@@ -51,7 +80,15 @@ struct Scenario {
   double output_interval_s = 0;  // 0: every tick
   std::vector<std::pair<std::string, double>> initial;  // [vehicle.initial] key, value
   std::vector<std::pair<std::string, double>> sea;      // [sea] key, value (state, seed integers)
-  std::vector<ScenarioOrder> orders;                    // sorted by t_s (stable)
+  std::vector<ScenarioOrder> orders;                    // timed, sorted by t_s (stable)
+  // Triggered orders in file order; `armed_after` of each is the t_s of the last timed
+  // entry before it in the file (0 if none) when the entry before it is timed.
+  struct Triggered {
+    ScenarioOrder order;
+    bool after_timed = false;  // the entry before it in the file is a timed one (or none)
+    double armed_at_s = 0;     // ... at this time
+  };
+  std::vector<Triggered> triggered;
   kernel::crew::ScenarioCrew crew;                      // [[claims]], [[faults]] (crew's)
   ScenarioChecks checks;                                // [[expect]], [[reference]] (keel batch --check)
 };
