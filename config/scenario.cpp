@@ -51,7 +51,10 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
     ScenarioOrder ord;
     ord.line = o.line();
     if (o.has("when")) {
-      if (o.has("t_s")) o.error("t_s", "an order has t_s or when, not both");
+      if (o.has("t_s")) {
+        o.error("t_s", "an order has t_s or when, not both");
+        o.accept("t_s");
+      }
       if (auto w = o.table("when")) {
         size_t n = 0;
         for (size_t k = 1; k < std::size(kTriggerNames); ++k) {

@@ -185,7 +185,8 @@ TEST(VehicleLoader, CorrectedSsnDiffersFromAppendixBOnlyInDocumentedKeys) {
   };
   auto la = lines(a), lb = lines(b);
   const std::set<std::string> corrected{"name", "origin", "xx", "hh", "bb", "M_uu_delta_stern", "N_uu_delta_rs",
-                                        "M_uw", "Z_uu_delta_b", "M_uu_delta_bow", "X_uu_delta_b_delta_b"};
+                                        "M_uw", "Z_uu_delta_b", "M_uu_delta_bow", "X_uu_delta_b_delta_b",
+                                        "X_vr", "X_rr", "X_wq", "X_qq", "C_d0"};
   LONGS_EQUAL(la.size(), lb.size());
   for (const auto& [k, v] : la) {
     if (corrected.count(k)) {
