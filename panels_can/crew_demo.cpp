@@ -31,10 +31,10 @@ const DemoStep kScript[] = {
     set(3.0, kOod, Field::kOrderedSpeedKn, 9.87, "OOD: ahead standard (9.9 kn)"),
     {4.0, kHelm, DemoAction::kHelmFollows, 0, Field::kRudderDeg, 0,
      "Helmsman: 18 m, 090, ahead standard, aye (follows the orders by hand)"},
-    set(200.0, kOod, Field::kOrderedCourseDeg, 45.0, "OOD: come left, steer 045"),
-    set(330.0, kOod, Field::kOrderedDepthM, 60.0, "OOD: make your depth 60 m"),
-    set(330.0, kOod, Field::kOrderedCourseDeg, 180.0, "OOD: steer 180"),
-    {540.0, 0, DemoAction::kSay, 0, Field::kRudderDeg, 0,
+    set(300.0, kOod, Field::kOrderedCourseDeg, 45.0, "OOD: come left, steer 045"),
+    set(480.0, kOod, Field::kOrderedDepthM, 60.0, "OOD: make your depth 60 m"),
+    set(480.0, kOod, Field::kOrderedCourseDeg, 180.0, "OOD: steer 180"),
+    {780.0, 0, DemoAction::kSay, 0, Field::kRudderDeg, 0,
      "end of the script: the crew holds 60 m, 180 (Ctrl-C for the summary)"},
 };
 

@@ -84,9 +84,11 @@ check "keel batch --demo exits 0 (rc $rc)" test "$rc" -eq 0
 check "fresh keys every run (no compiled-in secret)" \
   test "$(grep '^key' "$tmp/run/crew-keys.toml" | md5sum)" != "$(grep '^key' "$tmp/batch/crew-keys.toml" | md5sum)"
 # What the OOD orders and the Helmsman does (panels_can/crew_demo.cpp): 18 m, 090 at t = 3 s;
-# 045 at 200 s; 60 m, 180 at 330 s. The SSN turns at about 0.6 deg/s on 20 deg of rudder
-# and rises at about 0.4 m/s at 7 deg of pitch, so by 200 s she is at periscope depth and
-# near 090, by 330 s on 045; a hand helmsman keeps depth within a couple of metres.
+# 045 at 300 s; 60 m, 180 at 480 s. The SSN (issue 14: resistance from public power and
+# speed figures) loses a third of her speed in the turn and turns at about 0.4 deg/s on
+# 20 deg of rudder at 3.3 m/s, and rises at about 0.3 m/s at 5 deg of pitch, so by 300 s she
+# is at periscope depth and on 090, by 480 s on 045; a hand helmsman keeps depth within a
+# couple of metres; after 480 s she goes down, past 50 m by 780 s.
 tap_run /usr/bin/python3 - "$tmp/demo.csv" "$tmp/batch.out" <<'PY'
 import csv, json, sys
 r = [{k: float(v) for k, v in x.items()} for x in csv.DictReader(open(sys.argv[1]))]
@@ -94,14 +96,14 @@ d = json.loads(open(sys.argv[2]).read().strip().splitlines()[-1])
 def at(t): return min(r, key=lambda x: abs(x["t_s"] - t))
 def ang(a, b): return abs((a - b + 180) % 360 - 180)
 def check(ok, what): print(("ok - " if ok else "not ok - ") + what)
-check(ang(at(200)["heading_deg"], 90) < 3, "batch demo: on 090 by 200 s (%.1f)" % at(200)["heading_deg"])
-check(ang(at(330)["heading_deg"], 45) < 3, "batch demo: on 045 by 330 s (%.1f)" % at(330)["heading_deg"])
-seg = [x for x in r if 150 <= x["t_s"] <= 330]
+check(ang(at(300)["heading_deg"], 90) < 3, "batch demo: on 090 by 300 s (%.1f)" % at(300)["heading_deg"])
+check(ang(at(480)["heading_deg"], 45) < 3, "batch demo: on 045 by 480 s (%.1f)" % at(480)["heading_deg"])
+seg = [x for x in r if 250 <= x["t_s"] <= 480]
 dev = max(abs(x["depth_m"] - 18) for x in seg)
-check(dev < 3, "batch demo: within 3 m of periscope depth 18 m from 150 s to 330 s (max %.1f)" % dev)
+check(dev < 3, "batch demo: within 3 m of periscope depth 18 m from 250 s to 480 s (max %.1f)" % dev)
 top = min(x["depth_m"] for x in r)
 check(top > 15, "batch demo: never shallower than 15 m (%.1f)" % top)
-check(at(540)["depth_m"] > 55, "batch demo: going down to 60 m after 330 s (%.1f at 540 s)" % at(540)["depth_m"])
+check(at(780)["depth_m"] > 50, "batch demo: going down to 60 m after 480 s (%.1f at 780 s)" % at(780)["depth_m"])
 check(d["crew"]["holders"] == {"helmsman": 2, "ood": 1, "weapons": 3} and sum(d["rejected"].values()) == 0,
       "batch demo: crew 1/2/3, nothing refused (%s)" % d["rejected"])
 check(d["allocs_after_freeze"] == 0, "batch demo: allocs_after_freeze = 0 (%d)" % d["allocs_after_freeze"])

@@ -46,7 +46,7 @@ check "the failure is a table: header with the scenario and FAIL" \
   grep -q "keel batch --check config/scenarios/turning-circle-20deg-150rpm.toml: .* failed  FAIL" "$tmp/weak.out"
 check "the table has the columns expected, got and difference" grep -qE '^  line +what +when +expected +got +difference' "$tmp/weak.out"
 check "the table names the failing diameter check (east_m span) with its line" \
-  grep -qE '^  [0-9]+ +east_m +300 \.\. 1500 s +span 219 \.\. 878 +.*span [+][0-9.]+ +FAIL$' "$tmp/weak.out"
+  grep -qE '^  [0-9]+ +east_m +300 \.\. 1500 s +span 219 \.\. 987 +.*span [+][0-9.]+ +FAIL$' "$tmp/weak.out"
 check "the summary says how many failed" test "$(tail -n 1 "$tmp/weak.out" | /usr/bin/python3 -c 'import json,sys; print(json.loads(sys.stdin.read())["check"]["failed"] > 0)')" = True
 
 # Malformed expectations: configuration errors naming file:line: key.
