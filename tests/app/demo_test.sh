@@ -85,11 +85,12 @@ check "keel batch --demo exits 0 (rc $rc)" test "$rc" -eq 0
 check "fresh keys every run (no compiled-in secret)" \
   test "$(grep '^key' "$tmp/run/crew-keys.toml" | md5sum)" != "$(grep '^key' "$tmp/batch/crew-keys.toml" | md5sum)"
 # What the OOD orders and the Helmsman does (panels_can/crew_demo.cpp): 14 m (periscope
-# depth of the SSN's [periscope]), 090 at t = 3 s; two thirds at 145 s; the attack from 150 s
-# (scope up, five marks 170-292 s, solution sent at 300 s, tube 1 fired at 306 s); 60 m, 180,
-# standard at 482 s. The SSN turns at about 0.6 deg/s on 20 deg of rudder and rises at about
-# 0.4 m/s at 7 deg of pitch, so by 200 s she is at periscope depth and near 090; a hand
-# helmsman keeps depth within a couple of metres. The merchant (config/demo.toml) steers 225
+# depth of the SSN's [periscope]), 090 at t = 3 s; two thirds at 275 s; the attack from 280 s
+# (scope up, five marks 302-422 s, solution sent at 430 s, tube 1 fired at 436 s); 60 m, 180,
+# standard at 612 s. The SSN (issue 14: resistance from public power and speed figures) loses
+# a third of her speed in the turn and turns at about 0.4 deg/s on 20 deg of rudder at
+# 3.3 m/s, and rises at about 0.3 m/s at 5 deg of pitch, so by 300 s she is at periscope depth
+# and on 090; a hand helmsman keeps depth within a couple of metres. The merchant (config/demo.toml) steers 225
 # at 10 kn: the crew's solution is built from its marks and sonar bearings only.
 tap_run /usr/bin/python3 - "$tmp/demo.csv" "$tmp/batch.out" <<'PY'
 import csv, json, sys
@@ -98,15 +99,15 @@ d = json.loads(open(sys.argv[2]).read().strip().splitlines()[-1])
 def at(t): return min(r, key=lambda x: abs(x["t_s"] - t))
 def ang(a, b): return abs((a - b + 180) % 360 - 180)
 def check(ok, what): print(("ok - " if ok else "not ok - ") + what)
-check(ang(at(200)["heading_deg"], 90) < 3, "batch demo: on 090 by 200 s (%.1f)" % at(200)["heading_deg"])
-leg = max(ang(x["heading_deg"], 90) for x in r if 200 <= x["t_s"] <= 480)
-check(leg < 5, "batch demo: holds 090 through the attack, 200-480 s (worst %.1f deg off)" % leg)
-seg = [x for x in r if 150 <= x["t_s"] <= 480]
+check(ang(at(300)["heading_deg"], 90) < 3, "batch demo: on 090 by 300 s (%.1f)" % at(300)["heading_deg"])
+leg = max(ang(x["heading_deg"], 90) for x in r if 300 <= x["t_s"] <= 610)
+check(leg < 5, "batch demo: holds 090 through the attack, 300-610 s (worst %.1f deg off)" % leg)
+seg = [x for x in r if 300 <= x["t_s"] <= 610]
 dev = max(abs(x["depth_m"] - 14) for x in seg)
-check(dev < 2.5, "batch demo: within 2.5 m of periscope depth 14 m from 150 s to 480 s (max %.1f)" % dev)
+check(dev < 2.5, "batch demo: within 2.5 m of periscope depth 14 m from 300 s to 610 s (max %.1f)" % dev)
 top = min(x["depth_m"] for x in r)
 check(top > 11, "batch demo: never shallower than 11 m: the sail stays under (%.1f)" % top)
-check(at(660)["depth_m"] > 50, "batch demo: going down to 60 m after 482 s (%.1f at 660 s)" % at(660)["depth_m"])
+check(at(900)["depth_m"] > 40, "batch demo: going down to 60 m after 612 s (%.1f at 900 s)" % at(900)["depth_m"])
 check(d["crew"]["holders"] == {"helmsman": 2, "ood": 1, "weapons": 3} and sum(d["rejected"].values()) == 0,
       "batch demo: crew 1/2/3, nothing refused (%s)" % d["rejected"])
 check(d["allocs_after_freeze"] == 0, "batch demo: allocs_after_freeze = 0 (%d)" % d["allocs_after_freeze"])
