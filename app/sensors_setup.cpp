@@ -29,7 +29,8 @@ void read_sensors_section(config::Table& root, config::FileBundle& files, config
     files.put(out.file, *text);
   }
   if (!text) {
-    diag.error(out.file, 0, "", "cannot read sensors file (shipped: config/sensors/sonar.toml)");
+    diag.error(out.file, 0, "",
+               "cannot read sensors file: " + files.last_error() + " (shipped: config/sensors/sonar.toml)");
     return;
   }
   (void)config::load_sensors_file(*text, out.file, diag, out.config);

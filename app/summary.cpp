@@ -11,6 +11,7 @@
 
 #include "app/vehicle_setup.hpp"
 #include "config/crew_config.hpp"
+#include "config/key_file.hpp"
 #include "config/scenario.hpp"
 #include "net/dis/dis_component.hpp"
 #include "net/dis/text.hpp"
@@ -493,6 +494,12 @@ std::string check_file(const std::string& path, const std::string& text, config:
     auto sc = config::load_scenario(text, path, diag);
     if (sc && !sc->vehicle.empty()) (void)load_vehicle_file(sc->vehicle, files, diag);
     return "scenario";
+  }
+  if (config::looks_like_key_file(text)) {  // issue 15 items 13 and 15: checked as a key file
+    std::vector<kernel::crew::StationKey> keys;
+    std::string err;
+    if (!config::read_key_file(path, keys, err)) diag.error(path, 0, "", err);
+    return "crew key file";
   }
   if (config::looks_like_crew_config(text)) {
     config::check_crew_config(text, path, diag);

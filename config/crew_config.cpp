@@ -91,18 +91,41 @@ void read_crew_table(Table& t, CrewConfig& c) {
 }
 
 bool looks_like_crew_config(const std::string& text) {
-  // A plain line scan (std::regex trips GCC 12's -Wmaybe-uninitialized under SAN=1).
+  // A plain line scan (std::regex trips GCC 12's -Wmaybe-uninitialized under SAN=1): an
+  // [autohelm] table, or a crew key at the top level (before any table header; a run
+  // configuration has none there). Issue 15 item 15: a crew file without
+  // heartbeat_timeout_s was checked as a run configuration.
+  static constexpr std::string_view kCrewKeys[] = {"keys", "bench_mode", "scenario_roles", "heartbeat_timeout_s",
+                                                   "relief_timeout_s", "alarm_hold_s",
+                                                   "scenario_heartbeat_period_s", "eot_speeds_kn"};
+  std::istringstream in(text);
+  std::string line;
+  bool top = true;
+  while (std::getline(in, line)) {
+    const size_t b = line.find_first_not_of(" \t");
+    if (b == std::string::npos) continue;
+    const std::string_view l = std::string_view(line).substr(b);
+    if (l.starts_with("[autohelm]")) return true;
+    if (l.starts_with("[")) top = false;
+    if (!top) continue;
+    for (const std::string_view k : kCrewKeys) {
+      if (!l.starts_with(k)) continue;
+      const size_t e = l.find_first_not_of(" \t", k.size());
+      if (e != std::string_view::npos && l[e] == '=') return true;
+    }
+  }
+  return false;
+}
+
+bool looks_like_key_file(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
     const size_t b = line.find_first_not_of(" \t");
     if (b == std::string::npos) continue;
     const std::string_view l = std::string_view(line).substr(b);
-    if (l.starts_with("[autohelm]")) return true;
-    if (l.starts_with("heartbeat_timeout_s")) {
-      const size_t e = l.find_first_not_of(" \t", 19);
-      if (e != std::string_view::npos && l[e] == '=') return true;
-    }
+    if (l.starts_with("[[station]]")) return true;
+    if (l.starts_with("format") && l.find("keel-crew-keys") != std::string_view::npos) return true;
   }
   return false;
 }
@@ -129,7 +152,7 @@ CrewConfig read_crew_config(Table* overrides, FileBundle& files, Diagnostics& di
     const std::string path = overrides->string("file");
     auto t = files.get(path);
     if (!t) {
-      overrides->error("file", "cannot read crew configuration '" + path + "'");
+      overrides->error("file", "cannot read crew configuration '" + path + "': " + files.last_error());
       return c;
     }
     text = *t;

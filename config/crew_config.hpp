@@ -27,8 +27,11 @@ kernel::crew::CrewConfig read_crew_config(Table* overrides, FileBundle& files,
 
 // Reads a crew.toml table into `out` (check-config, tests).
 void read_crew_table(Table& t, kernel::crew::CrewConfig& out);
-// True when a file looks like a crew configuration (has heartbeat_timeout_s or [autohelm]).
+// True when a file looks like a crew configuration ([autohelm], or a crew key such as
+// heartbeat_timeout_s or keys at the top level).
 bool looks_like_crew_config(const std::string& text);
+// True when a file looks like a crew key file (format = "keel-crew-keys-1" or [[station]]).
+bool looks_like_key_file(const std::string& text);
 // check-config for a crew.toml: every key checked; the key file it names is checked too
 // when it exists (permissions, format), and its absence is not an error.
 void check_crew_config(const std::string& text, const std::string& file, Diagnostics& diag);

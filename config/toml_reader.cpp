@@ -12,9 +12,38 @@
 #include "io/regular_file.hpp"
 
 namespace keel::config {
+namespace {
+
+std::vector<std::string_view> split_lines(std::string_view s) {
+  std::vector<std::string_view> out;
+  while (!s.empty()) {
+    const size_t nl = s.find('\n');
+    out.push_back(s.substr(0, nl));
+    if (nl == std::string_view::npos) break;
+    s.remove_prefix(nl + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+void Diagnostics::append(const Diagnostics& other) {
+  lines_.insert(lines_.end(), other.lines_.begin(), other.lines_.end());
+  warnings_.insert(warnings_.end(), other.warnings_.begin(), other.warnings_.end());
+}
+
+void Diagnostics::add_line(std::string line) { lines_.push_back(std::move(line)); }
 
 void Diagnostics::error(std::string_view file, uint32_t line, std::string_view key,
                         std::string_view what) {
+  // A message that already names its place ("k.toml:8: station[0].key: ...", from a reader
+  // that located it) is kept as it is: "k.toml:0: k.toml:8: ..." said the file twice.
+  if (key.empty() && !file.empty() && what.size() > file.size() && what.substr(0, file.size()) == file &&
+      what[file.size()] == ':') {
+    std::string_view rest = what;
+    for (const auto line_text : split_lines(rest)) lines_.emplace_back(line_text);
+    return;
+  }
   std::string s(file);
   s += ':';
   s += std::to_string(line);

@@ -28,6 +28,9 @@ class Diagnostics {
   // ok() stays true; check-config prints them.
   void warning(std::string_view file, uint32_t line, std::string_view key, std::string_view what);
   [[nodiscard]] const std::vector<std::string>& warnings() const noexcept { return warnings_; }
+  // Another reader's errors and warnings, after these; one error line as it is.
+  void append(const Diagnostics& other);
+  void add_line(std::string line);
   [[nodiscard]] bool ok() const noexcept { return lines_.empty(); }
   [[nodiscard]] const std::vector<std::string>& lines() const noexcept { return lines_; }
   // All lines joined with '\n' (no trailing newline).

@@ -26,7 +26,7 @@ struct Event {
   uint64_t tick = 0;
   ReasonId reason = 0;
   uint32_t subject = 0;         // what: a CAN id, a station id, a PDU type...
-  std::array<char, 48> detail{};  // where/why, copied from a string literal, NUL-terminated
+  std::array<char, 64> detail{};  // where/why, copied from a string literal, NUL-terminated
 };
 
 class Rejections {

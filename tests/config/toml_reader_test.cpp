@@ -147,3 +147,19 @@ TEST(TomlReader, FileBundleServesRecordedFilesInReplay) {
   STRCMP_EQUAL(text->c_str(), again->c_str());
   CHECK_FALSE(replay.get("config/not-recorded.toml").has_value());  // replays never read disk
 }
+
+// Issue 15 item 15: "k.toml:0: k.toml:8: ..." said the place twice. A message that already
+// names its file keeps its own location (each of its lines); any other gets file:line.
+TEST(TomlReader, AMessageThatNamesItsPlaceIsNotPrefixedAgain) {
+  Diagnostics d;
+  d.error("k.toml", 0, "", "k.toml:8: station[0].key: bad\nk.toml:9: station[0].id: bad");
+  d.error("k.toml", 0, "", "k.toml: permissions 0644 let group or others read the crew keys");
+  d.error("k.toml", 3, "", "k.tomlish: not a location");
+  d.error("k.toml", 0, "key", "k.toml:8: with a key it is a plain message");
+  LONGS_EQUAL(5, d.lines().size());
+  STRCMP_EQUAL("k.toml:8: station[0].key: bad", d.lines()[0].c_str());
+  STRCMP_EQUAL("k.toml:9: station[0].id: bad", d.lines()[1].c_str());
+  STRCMP_EQUAL("k.toml: permissions 0644 let group or others read the crew keys", d.lines()[2].c_str());
+  STRCMP_EQUAL("k.toml:3: k.tomlish: not a location", d.lines()[3].c_str());
+  STRCMP_EQUAL("k.toml:0: key: k.toml:8: with a key it is a plain message", d.lines()[4].c_str());
+}

@@ -10,6 +10,7 @@
 
 #include "kernel/alloc_counter.hpp"
 #include "config/key_file.hpp"
+#include "config/toml_reader.hpp"
 #include "kernel/crew/auth.hpp"
 #include "tests/crew/crew_test_support.hpp"
 
@@ -249,6 +250,32 @@ TEST(CrewKeyFile, ErrorsNameFileLineAndKey) {
   STRCMP_CONTAINS("32 hex digits", err.c_str());
   STRCMP_CONTAINS("listed twice", err.c_str());
   STRCMP_CONTAINS("colour", err.c_str());
+}
+
+// Issue 15 item 13: what the loader refuses (weak, shared or no keys) is never written.
+TEST(CrewKeyFile, WriterRefusesWeakSharedAndEmpty) {
+  const std::string p = dir.path + "/w.toml";
+  CHECK_FALSE(write_key_file(p, {}, err));
+  STRCMP_CONTAINS("no station", err.c_str());
+  auto keys = test_keys({1, 2});
+  keys[0].key.fill(0);
+  CHECK_FALSE(write_key_file(p, keys, err));
+  STRCMP_CONTAINS("weak key", err.c_str());
+  keys = test_keys({1, 2});
+  keys[1].key = keys[0].key;
+  CHECK_FALSE(write_key_file(p, keys, err));
+  STRCMP_CONTAINS("share a key", err.c_str());
+  keys = test_keys({1, 2});
+  keys[1].id = 1;
+  CHECK_FALSE(write_key_file(p, keys, err));
+  STRCMP_CONTAINS("listed twice", err.c_str());
+  CHECK_FALSE(keel::config::read_file(p).has_value());  // nothing written
+  Key k{};
+  CHECK_TRUE(keel::config::weak_key(k));
+  k.fill(0xA5);
+  CHECK_TRUE(keel::config::weak_key(k));
+  k[15] = 0xA4;
+  CHECK_FALSE(keel::config::weak_key(k));
 }
 
 TEST(CrewKeyFile, MissingFileSaysHowToCreateOne) {

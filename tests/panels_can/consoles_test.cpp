@@ -238,7 +238,13 @@ TEST(CanConsoles, UnknownIdsWrongLengthsAndStationZeroAreCountedWithTheCanId) {
   UNSIGNED_LONGS_EQUAL(5, rig.kernel->rejections().total());
   kernel::Event e;
   std::vector<uint32_t> subjects;
-  while (rig.kernel->rejections().next_event(e)) subjects.push_back(e.subject);
+  std::string unknown_detail;
+  while (rig.kernel->rejections().next_event(e)) {
+    subjects.push_back(e.subject);
+    if (e.subject == 0x1A3u) unknown_detail = e.detail.data();
+  }
+  // Issue 15 item 15: the detail was cut to "... not in keel_consoles.db" (48-byte field).
+  STRCMP_EQUAL("id in the console range not in keel_consoles.dbc", unknown_detail.c_str());
   CHECK(std::find(subjects.begin(), subjects.end(), 0x1A3u) != subjects.end());
   CHECK(std::find(subjects.begin(), subjects.end(), 0x120u) != subjects.end());
 }

@@ -131,6 +131,54 @@ std::optional<std::string> effective_config(const CommonRun& o, keel::config::Di
   return keel::config::merge_toml(base, name, over, diag);
 }
 
+// Reads the effective run configuration (--config, or the embedded default, plus the
+// command-line overrides). The merged text is re-serialized, so its line numbers are not
+// the file's, and an override replaces a key before anyone reads the file's value (issue
+// 15 item 15: `--no-dds` moved an error to the wrong line; `--rate 20` hid rate_hz =
+// "fast"). So, with overrides, the file as written is read too, on its own: its errors are
+// reported with its own lines, even for a key an option overrides (an override never
+// makes a broken file right), except a file a path option replaces (--vehicle,
+// --crew-keys, --can-log, --can-replay: that file is not used). Errors elsewhere (the
+// command line, the files named) come from the merged reading.
+keel::app::RunConfig read_effective_config(const CommonRun& o, keel::config::Diagnostics& diag,
+                                           keel::config::FileBundle& files, const std::string& extra_over = "") {
+  keel::app::RunConfig cfg;
+  keel::config::Diagnostics merged_diag;
+  auto text = effective_config(o, merged_diag, extra_over);
+  const std::string name = o.config_path.empty() ? "embedded default" : o.config_path;
+  if (text) cfg = keel::app::read_run_config(*text, name, files, merged_diag);
+  std::optional<std::string> base;
+  if (text && !o.config_path.empty()) base = keel::config::read_file(o.config_path);
+  if (!base || *base == *text) {
+    diag.append(merged_diag);
+    return cfg;
+  }
+  keel::config::Diagnostics base_diag;
+  keel::config::FileBundle scratch;
+  (void)keel::app::read_run_config(*base, name, scratch, base_diag);
+  std::vector<std::string> replaced;  // keys whose file a path option replaces
+  if (!o.vehicle_path.empty()) replaced.emplace_back("vehicle.file");
+  if (!o.crew_keys.empty()) replaced.emplace_back("crew.keys");
+  if (!o.can_log.empty()) replaced.emplace_back("can.log");
+  if (!o.can_replay.empty()) replaced.emplace_back("can.replay");
+  const std::string prefix = name + ":";
+  auto in_file = [&](const std::string& l) { return l.compare(0, prefix.size(), prefix) == 0; };
+  std::vector<std::string> file_errors;
+  for (const auto& l : base_diag.lines()) {
+    if (!in_file(l)) continue;  // a file it names: the merged reading reports what is used
+    bool skip = false;
+    for (const auto& k : replaced) skip = skip || l.find(": " + k + ":") != std::string::npos;
+    if (!skip) file_errors.push_back(l);
+  }
+  for (const auto& l : file_errors) diag.add_line(l);
+  for (const auto& l : merged_diag.lines()) {
+    // The merged text's lines are not the file's: its errors in the file are the file's own
+    // reading's (above), unless that found none (an error only the combination makes).
+    if (!in_file(l) || file_errors.empty()) diag.add_line(l);
+  }
+  return cfg;
+}
+
 // A one-line progress bar on stderr (batch runs on a terminal only).
 void print_progress(keel::app::Topology& topo, uint64_t total_ticks, bool final) {
   keel::kernel::StatusSnapshot s;
@@ -350,9 +398,7 @@ void print_demo_banner(const CommonRun& o, keel::app::Topology& topo) {
 int cmd_sea(const CommonRun& o, const std::vector<std::string>& at) {
   keel::config::Diagnostics diag;
   keel::config::FileBundle files;
-  auto text = effective_config(o, diag);
-  keel::app::RunConfig cfg;
-  if (text) cfg = keel::app::read_run_config(*text, o.config_path.empty() ? "embedded default" : o.config_path, files, diag);
+  keel::app::RunConfig cfg = read_effective_config(o, diag, files);
   if (!diag.ok()) {
     std::cerr << diag.text() << '\n';
     return code(ExitCode::kBadConfiguration);
@@ -471,9 +517,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
     }
     check.csv_path = o.csv_path;
   }
-  auto text = effective_config(o, diag, scenario_over);
-  keel::app::RunConfig cfg;
-  if (text) cfg = keel::app::read_run_config(*text, o.config_path.empty() ? "embedded default" : o.config_path, files, diag);
+  keel::app::RunConfig cfg = read_effective_config(o, diag, files, scenario_over);
   if (!diag.ok()) {
     std::cerr << diag.text() << '\n';
     return code(ExitCode::kBadConfiguration);
