@@ -292,6 +292,22 @@ TEST(WeaponsTorpedo, WireSteersUntilItParts) {
   CHECK(std::fabs(wrap_pi(t->heading_rad - 90 * kDeg)) < 0.6);  // snaking about 090, never 180
 }
 
+TEST(WeaponsTorpedo, WirePartsWhenTheBoatTurnsHard) {
+  Rig r;
+  r.ready_tube(1);
+  r.press(Field::kTorpedoFire);
+  r.run_s(5);
+  const Weapon* t = nullptr;
+  for (const auto& w : r.w->pool()) if (w.active) t = &w;
+  CHECK(t != nullptr && t->wire);
+  for (int i = 0; i < 5; ++i) {  // 2 deg/s: past the 1 deg/s the spool stands
+    r.own.heading_rad += 2.0 * kDeg * r.dt_s;
+    r.step();
+  }
+  CHECK_FALSE(t->wire);
+  UNSIGNED_LONGS_EQUAL(1, r.w->wires_cut());
+}
+
 TEST_GROUP(WeaponsMissiles){};
 
 TEST(WeaponsMissiles, HarpoonFliesTheBearingAndHitsTheNearestSurfaceContact) {
