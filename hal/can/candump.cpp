@@ -127,6 +127,12 @@ bool parse_cansend(std::string_view s, CanFrame& f, std::string& error) {
     if ((v & kRtr) != 0) f.flags |= kCanRemote;
   }
   std::string_view data = s.substr(hash + 1);
+  if (f.remote() && !data.empty() && data[0] != 'R' && data[0] != 'r') {
+    // "40000080#0004": a remote request carries no data and is never CAN FD; accepted
+    // before with its data bytes, so it did not write back as it was read (tools/fuzz/candump).
+    error = "'" + std::string(s) + "': the remote-request flag (40000000) with data or CAN FD";
+    return false;
+  }
   size_t max = kCanMaxLen;
   if (!data.empty() && data[0] == '#') {
     if (f.error()) {
@@ -144,6 +150,10 @@ bool parse_cansend(std::string_view s, CanFrame& f, std::string& error) {
     data = data.substr(2);
     max = kCanFdMaxLen;
   } else if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
+    if (f.error()) {  // accepted before as an invalid frame (found by tools/fuzz/candump)
+      error = "'" + std::string(s) + "': an error frame cannot be a remote request";
+      return false;
+    }
     f.flags |= kCanRemote;
     if (data.size() == 2 && hex_value(data[1]) >= 0 && hex_value(data[1]) <= 8) {
       f.len = static_cast<uint8_t>(hex_value(data[1]));
@@ -213,6 +223,12 @@ std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::stri
     }
     int64_t& t = i < dot ? sec : usec;
     t = t * 10 + (ts[i] - '0');
+    // Seconds beyond what nanoseconds in an int64 hold (year 2262) are refused: the
+    // accumulation and sec * 1e9 overflowed (undefined behaviour; found by tools/fuzz/candump).
+    if (sec > kMaxCandumpSeconds) {
+      error = "timestamp beyond " + std::to_string(kMaxCandumpSeconds) + " s";
+      return std::nullopt;
+    }
   }
   std::string_view rest = line.substr(close + 1);
   while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);

@@ -23,6 +23,8 @@
 namespace keel::hal {
 
 inline constexpr size_t kCandumpLineMax = 32 + 16 + 12 + 2 * kCanFdMaxLen + 4;
+// The latest timestamp a log line may carry: its nanoseconds fit an int64 (year 2262).
+inline constexpr int64_t kMaxCandumpSeconds = (INT64_MAX - 999'999'999) / 1'000'000'000;
 
 // "(sec.usec) iface frame\n" into `out`; returns the length (0 when `out` is too small).
 size_t format_candump_line(int64_t t_ns, std::string_view iface, const CanFrame& f,

@@ -178,6 +178,39 @@ TEST(Candump, ErrorsSayWhatIsWrong) {
   CHECK(err.find("not a CAN FD length") != std::string::npos);
 }
 
+// Regression (tools/fuzz/candump, issue 16): a timestamp of 10700000000 s overflowed int64
+// nanoseconds (signed overflow: undefined behaviour); beyond kMaxCandumpSeconds is refused.
+TEST(Candump, TimestampsBeyondInt64NanosecondsAreRefused) {
+  std::string err;
+  CHECK_FALSE(parse_candump_line("(10700000000.000000) vcan0 100#00", err).has_value());
+  CHECK_TEXT(err.find("timestamp beyond 9223372035 s") != std::string::npos, err.c_str());
+  CHECK_FALSE(parse_candump_line("(99999999999999999999999.000000) vcan0 100#00", err).has_value());
+  auto last = parse_candump_line("(9223372035.999999) vcan0 100#00", err);
+  CHECK_TEXT(last.has_value(), err.c_str());
+  LONGS_EQUAL(9'223'372'035'999'999'000, last->t_ns);
+}
+
+// Regressions (tools/fuzz/candump): "24691356#R" (the error flag 0x20000000 in the id and a
+// remote request) was accepted as a frame hal::valid refuses, and "40000080#0004000000" as
+// a remote request with data; both are errors now, and whatever the reader accepts is a
+// valid frame.
+TEST(Candump, AnErrorFrameCannotBeARemoteRequestNorARemoteRequestCarryData) {
+  std::string err;
+  CanFrame f;
+  CHECK_FALSE(parse_cansend("24691356#R", f, err));
+  CHECK_TEXT(err.find("an error frame cannot be a remote request") != std::string::npos, err.c_str());
+  CHECK_FALSE(parse_candump_line("(1.000000) vcan0 20000040#r8", err).has_value());
+  // "40000080#0004000000": the remote-request flag in the identifier and data bytes.
+  CHECK_FALSE(parse_cansend("40000080#0004000000", f, err));
+  CHECK_TEXT(err.find("remote-request flag") != std::string::npos, err.c_str());
+  CHECK_FALSE(parse_cansend("40000080##1DEADBEEF", f, err));
+  for (const char* ok : {"12345678#R", "123#R8", "20000040#0000000000000000", "7FF#", "123##1DEADBEEF", "40000080#",
+                         "40000080#R2"}) {
+    CHECK_TEXT(parse_cansend(ok, f, err), ok);
+    CHECK_TEXT(valid(f), ok);
+  }
+}
+
 TEST(Candump, ReadFileNamesTheLine) {
   char path[] = "/tmp/keel-candump-XXXXXX";
   const int fd = mkstemp(path);
