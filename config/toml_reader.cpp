@@ -91,24 +91,26 @@ std::optional<double> as_number(const toml::node& n) {
 
 namespace {
 
-// Two defects of toml++ 3.3.0 (Debian 12), both found by the crew fuzz target (issue 16):
+// Three defects of toml++ 3.3.0 (Debian 12), found by the crew and scenario fuzz targets (issue 16):
 //  - it asserts, aborting the process, when a table header's first key does not start
 //    with a key character or a quote ("[.a]", "[[=", "[ [a]]", "[[[1]]]"; fixed upstream in
 //    marzer/tomlplusplus#301): `keel check-config` of a file holding "[.a]" died of SIGABRT;
+//  - it asserts too on a '}' inside an array where a value may stand ("x = [1, }]");
 //  - a non-ASCII character where it looks for whitespace (outside strings and comments,
 //    e.g. "z\u045Cm = 1") reaches TOML_UNREACHABLE in is_non_ascii_horizontal_whitespace:
 //    undefined behaviour (UBSan: "execution reached an unreachable program point").
 // Every parse is screened first. TOML allows non-ASCII text only in strings and comments
-// (and a leading byte-order mark), and a header must start with a key, so the screen
-// refuses nothing valid; it follows strings, comments and brackets so that only the lines
-// toml++ reads as table headers are checked. Returns the line and what is wrong, or nullopt.
+// (and a leading byte-order mark), a header must start with a key and an array cannot
+// hold a '}', so the screen refuses nothing valid; it follows strings, comments and
+// brackets so that only the lines toml++ reads as table headers are checked. Returns the
+// line and what is wrong, or nullopt.
 std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) {
   auto key_start = [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
            c == '"' || c == '\'';
   };
   const size_t n = t.size();
-  size_t depth = 0;  // open [ and { of values
+  std::string open;  // the [ and { of values not yet closed, innermost last
   bool line_start = true;
   uint32_t line = 1;
   for (size_t i = 0; i < n;) {
@@ -123,7 +125,7 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       ++i;
       continue;
     }
-    if (line_start && depth == 0 && c == '[') {
+    if (line_start && open.empty() && c == '[') {
       size_t j = i + 1;
       if (j < n && t[j] == '[') ++j;
       while (j < n && (t[j] == ' ' || t[j] == '\t')) ++j;
@@ -169,9 +171,12 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       return std::make_pair(line, std::string("non-ASCII character outside a string or comment"));
     }
     if (c == '[' || c == '{') {
-      ++depth;
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
+      open.push_back(c);
+    } else if ((c == ']' || c == '}') && !open.empty()) {
+      if (c == '}' && open.back() == '[') {
+        return std::make_pair(line, std::string("'}' inside an array (a value, ',' or ']' expected)"));
+      }
+      open.pop_back();
     }
     ++i;
   }

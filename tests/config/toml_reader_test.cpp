@@ -110,6 +110,17 @@ TEST(TomlReader, ATableHeaderWithoutAKeyIsASyntaxErrorNotAnAbort) {
       "\xef\xbb\xbf# \xd1\x9c\na = \"\xd1\x9c\" # \xe3\x80\x80\nb = '''\n\xd1\x9c'''\n", "u.toml", u);
   CHECK_TEXT(utf8 != nullptr, u.text().c_str());
   CHECK_EQUAL(std::string("\xd1\x9c"), utf8->root().string("a"));
+  // Regression (tools/fuzz/scenario): "x =[}" asserted in toml++'s parse_value.
+  for (const char* text : {"x =[}[#on\n", "x = [1, }]\n", "x = {b = [}]}\n", "x = [ # c\n } ]\n"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "a.toml", d) == nullptr, text);
+    CHECK_TEXT(d.lines().size() == 1 && d.lines()[0].rfind("a.toml:", 0) == 0 &&
+                   has_line(d, "TOML syntax error: '}' inside an array"),
+               d.text().c_str());
+  }
+  Diagnostics nested;
+  CHECK_TEXT(Document::parse_text("x = [{a = [1, {b = 2}]}, {c = \"}\"}]\n", "a.toml", nested) != nullptr,
+             nested.text().c_str());
   std::string err;
   FileBundle files;
   CHECK(!files.parse("[.x]\n", err).has_value());
