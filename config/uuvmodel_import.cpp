@@ -528,15 +528,64 @@ std::string num(double v) {
   return s;
 }
 
+// Bytes of the well-formed UTF-8 sequence starting at s[i] (RFC 3629: no overlong forms,
+// no surrogates, nothing above U+10FFFF), 0 when there is none.
+size_t utf8_sequence(const std::string& s, size_t i) {
+  const auto b = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // bounds of the second byte
+  if (c >= 0xC2 && c <= 0xDF) {
+    n = 2;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    n = 3;
+    if (c == 0xE0) lo = 0xA0;
+    if (c == 0xED) hi = 0x9F;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    n = 4;
+    if (c == 0xF0) lo = 0x90;
+    if (c == 0xF4) hi = 0x8F;
+  } else {
+    return 0;
+  }
+  if (i + n > s.size() || b(i + 1) < lo || b(i + 1) > hi) return 0;
+  for (size_t k = 2; k < n; ++k) {
+    if (b(i + k) < 0x80 || b(i + k) > 0xBF) return 0;
+  }
+  return n;
+}
+
+// A TOML basic string of `s`: quotes and backslashes escaped, a tab as a space, other
+// control characters as \u00XX, and bytes that are not UTF-8 as U+FFFD. The definition
+// text of a legacy file went in raw before, so a stray byte in a .H comment made the
+// written vehicle file invalid TOML (found by tools/fuzz/uuvmodel, issue 16).
 std::string toml_string(const std::string& s) {
   std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (ch == '\t') {
+  for (size_t i = 0; i < s.size();) {
+    const auto ch = static_cast<unsigned char>(s[i]);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += static_cast<char>(ch);
+      ++i;
+    } else if (ch == '\t') {
       out += ' ';
-      continue;
+      ++i;
+    } else if (ch < 0x20 || ch == 0x7F) {
+      static constexpr char kHex[] = "0123456789ABCDEF";
+      out += "\\u00";
+      out += kHex[ch >> 4];
+      out += kHex[ch & 0x0F];
+      ++i;
+    } else if (ch < 0x80) {
+      out += static_cast<char>(ch);
+      ++i;
+    } else if (const size_t n = utf8_sequence(s, i); n > 0) {
+      out.append(s, i, n);
+      i += n;
+    } else {
+      out += "\\uFFFD";
+      ++i;
     }
-    out += ch;
   }
   return out + "\"";
 }

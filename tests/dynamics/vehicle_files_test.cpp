@@ -250,6 +250,23 @@ TEST(UuvImport, ErrorsNameTheLine) {
   check_contains(d2.text(), "y.H:3: not a definition");
 }
 
+// Regression (tools/fuzz/uuvmodel, issue 16): a byte that is not UTF-8 (or a control
+// character) in a .H comment went raw into the written source strings, and the vehicle
+// file was not valid TOML. Now it is escaped; well-formed UTF-8 is kept as it is.
+TEST(UuvImport, StrayBytesInDefinitionsStillWriteAValidVehicleFile) {
+  std::string h = file_text("tests/dynamics/data/SSNmodel.H");
+  const size_t at = h.find("no longer used in new model");
+  CHECK(at != std::string::npos);
+  h.replace(at, 27, "no longer used in new mod\xff\xff\x01" "el \xc3\xa9 \xed\xa0\x80 \xf4\x90\x80\x80");
+  config::Diagnostics diag;
+  auto model = config::parse_uuvmodel(h, "stray.H", config::UuvBranch::kBritish, diag);
+  const std::string toml =
+      config::uuvmodel_to_vehicle_toml(model, "stray", "stray.H", config::UuvBranch::kBritish, diag);
+  CHECK_TEXT(diag.ok(), diag.text().c_str());
+  check_contains(toml, "new mod\\uFFFD\\uFFFD\\u0001el \xc3\xa9 \\uFFFD\\uFFFD\\uFFFD \\uFFFD\\uFFFD\\uFFFD\\uFFFD");
+  (void)load_ok(toml, "stray.toml");
+}
+
 TEST_GROUP(VehicleSignRules){};
 
 // Each sign rule names the key and the rule (docs/vehicle-schema.md, the sign table).
