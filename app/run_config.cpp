@@ -172,7 +172,6 @@ RunConfig read_run_config(const std::string& text, const std::string& name,
   read_sensors_section(root, files, diag, rc.sensors);
   rc.sensors.config.periscope = rc.vehicle.vehicle.periscope;
   {
-    constexpr double kDeg = 3.14159265358979323846 / 180.0;
     const dynamics::NedOrigin origin(rc.world.origin_lat_deg * kDeg, rc.world.origin_lon_deg * kDeg);
     read_weapons_section(root, files, diag, rc.vehicle.vehicle, origin, rc.weapons);
   }
