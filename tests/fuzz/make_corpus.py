@@ -104,6 +104,13 @@ def text_seeds():
             if n.endswith(".toml"):
                 copy(target, os.path.join(d, n))
     copy("crew", "config/crew.toml")
+    # mission: u8 kind (0 mission, 1 torpedo, 2 Harpoon, 3 Tomahawk), then the file
+    for kind, d in ((0, "config/missions"), (1, "config/weapons/heavyweight-torpedo.toml"),
+                    (2, "config/weapons/harpoon.toml"), (3, "config/weapons/tomahawk.toml")):
+        paths = ([os.path.join(d, n) for n in sorted(os.listdir(os.path.join(ROOT, d))) if n.endswith(".toml")]
+                 if kind == 0 else [d])
+        for src in paths:
+            copy("mission", src, prefix=bytes([kind]))
     for h in ("SSNmodel.H", "SUBOFFmodel.H"):
         src = os.path.join("tests", "dynamics", "data", h)
         if os.path.exists(os.path.join(ROOT, src)):
@@ -140,6 +147,7 @@ def dictionaries():
     for target, pattern in (("vehicle", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\b(unit|value|source)\b|\"([a-zA-Z/^0-9*_-]{1,12})\""),
                             ("scenario", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?"),
                             ("crew", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?"),
+                            ("mission", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\"([a-zA-Z/^0-9*_-]{1,12})\""),
                             ("uuvmodel", r"\b([A-Za-z_]\w*)\b")):
         words = set()
         d = os.path.join(OUT, target)
