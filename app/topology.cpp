@@ -14,6 +14,7 @@
 #include "net/dis/udp_transport.hpp"
 
 #include "kernel/scenario_source.hpp"
+#include "kernel/triggered_source.hpp"
 
 namespace keel::app {
 
@@ -78,12 +79,25 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   // sends (kernel/crew/scenario_crew). A replay takes them from the input log instead.
   if (opt.mode != Mode::kReplay && opt.scenario) {
     kernel::crew::ScenarioCrew sc = opt.scenario->crew;
+    // An event (periscope_mark, torpedo_fire, ...) acts on its rising edge, as a console's
+    // button does: pressed in the order's tick, released by the same station one tick later,
+    // so the next order of the same event acts again (it did not: the field stayed at 1).
+    const double tick_s = 1.0 / cfg.kernel.rate_hz;
     for (const auto& o : opt.scenario->orders) {
       kernel::crew::ScenarioCrewOrder co = o.crew;
       co.t_s = o.t_s;
       co.line = o.line;
       for (const auto& [f, v] : o.fields) co.fields.push_back({f, v});
+      kernel::crew::ScenarioCrewOrder release = co;
+      release.fields.clear();
+      release.tamper = kernel::crew::Tamper::kNone;
+      release.replay_at_s.clear();
+      release.t_s = o.t_s + tick_s;
+      for (const auto& [f, v] : o.fields) {
+        if (kernel::kFields[static_cast<size_t>(f)].kind == kernel::FieldKind::kEvent) release.fields.push_back({f, 0.0});
+      }
       sc.orders.push_back(std::move(co));
+      if (!release.fields.empty() && release.t_s <= opt.scenario->duration_s) sc.orders.push_back(std::move(release));
     }
     std::vector<kernel::crew::TimedInput> timed;
     std::string err;
@@ -95,6 +109,24 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     entries.reserve(timed.size());
     for (auto& ti : timed) entries.push_back({ti.at_ns, ti.kind, std::move(ti.bytes)});
     t->sources_.push_back(std::make_unique<kernel::ScenarioSource>(std::move(entries)));
+    // Triggered orders (`when`): station 0's kOrder inputs, pushed when own-ship state
+    // reaches each condition (kernel/triggered_source.hpp).
+    static_assert(static_cast<int>(kernel::Trigger::kAfterS) == static_cast<int>(config::TriggerKind::kAfterS) &&
+                  static_cast<int>(kernel::Trigger::kHeadingChangeDeg) ==
+                      static_cast<int>(config::TriggerKind::kHeadingChangeDeg));
+    if (!opt.scenario->triggered.empty()) {
+      std::vector<kernel::TriggeredSource::Entry> chain;
+      for (const auto& tr : opt.scenario->triggered) {
+        kernel::TriggeredSource::Entry e;
+        e.when = static_cast<kernel::Trigger>(tr.order.when);
+        e.value = tr.order.when_value;
+        e.after_timed = tr.after_timed;
+        e.armed_at_ns = static_cast<int64_t>(std::llround(tr.armed_at_s * 1e9));
+        e.bytes = config::encode_scenario_order(tr.order);
+        chain.push_back(std::move(e));
+      }
+      t->sources_.push_back(std::make_unique<kernel::TriggeredSource>(std::move(chain), t->ownship_));
+    }
   }
   // Scenario contacts: Keel simulates them and puts them on the exercise as Entity State
   // PDUs (batch and live alike); a replay takes those PDUs from the input log.
