@@ -152,11 +152,13 @@ def dictionaries():
         words = set()
         d = os.path.join(OUT, target)
         for n in sorted(os.listdir(d)):
+            if n.startswith("regress-"):
+                continue  # crash inputs are no vocabulary
             with open(os.path.join(d, n), "rb") as f:
                 for line in f.read().decode("latin-1").splitlines():
                     for m in re.finditer(pattern, line):
                         for g in m.groups():
-                            if g and len(g) <= 40:
+                            if g and len(g) <= 40 and all(32 <= ord(ch) < 127 for ch in g):
                                 words.add(g)
         if target == "uuvmodel":
             common_t = ['"#define"', '"#ifdef"', '"#ifndef"', '"#else"', '"#endif"', '"#undef"', '"const double"',
