@@ -141,6 +141,7 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
   const size_t n = t.size();
   std::string open;  // the [ and { of values not yet closed, innermost last
   bool line_start = true;
+  bool after_eq = false;  // a value is expected or being read (after '=' on this key/value line)
   uint32_t line = 1;
   for (size_t i = 0; i < n;) {
     const char c = t[i];
@@ -148,6 +149,7 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       ++line;
       ++i;
       line_start = true;
+      if (open.empty()) after_eq = false;
       continue;
     }
     if (line_start && (c == ' ' || c == '\t' || c == '\r')) {
@@ -176,6 +178,10 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
     if (c == '"' || c == '\'') {
       const bool basic = c == '"';
       if (i + 2 < n && t[i + 1] == c && t[i + 2] == c) {  // multi-line string
+        // Only a value can be one: where a key is expected, toml++ 3.3.0 reads on from here
+        // into undefined behaviour (tools/fuzz/scenario), and this screen would skip the rest.
+        const bool value_pos = after_eq || (!open.empty() && open.back() == '[');
+        if (!value_pos) return std::make_pair(line, std::string("a multi-line string where a key is expected"));
         i += 3;
         while (i < n && !(t[i] == c && i + 2 < n && t[i + 1] == c && t[i + 2] == c)) {
           if (t[i] == '\n') ++line;
@@ -199,6 +205,11 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       }
       return std::make_pair(line, std::string("non-ASCII character outside a string or comment"));
     }
+    if (c == '=') {
+      after_eq = true;
+    } else if (c == '{' || (c == ',' && !open.empty() && open.back() == '{')) {
+      after_eq = false;  // an inline table's key comes next
+    }
     if (c == '[' || c == '{') {
       open.push_back(c);
     } else if ((c == ']' || c == '}') && !open.empty()) {
@@ -206,6 +217,7 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
         return std::make_pair(line, std::string("'}' inside an array (a value, ',' or ']' expected)"));
       }
       open.pop_back();
+      if (c == '}') after_eq = true;  // the inline table was the value of the key before it
     }
     ++i;
   }

@@ -121,6 +121,17 @@ TEST(TomlReader, ATableHeaderWithoutAKeyIsASyntaxErrorNotAnAbort) {
   Diagnostics nested;
   CHECK_TEXT(Document::parse_text("x = [{a = [1, {b = 2}]}, {c = \"}\"}]\n", "a.toml", nested) != nullptr,
              nested.text().c_str());
+  // Regression (tools/fuzz/scenario): ''' where a key is expected read on into
+  // undefined behaviour in toml++; a multi-line string is only ever a value.
+  for (const char* text : {"x = 1\n\x11'''s\n\xde\n", "'''a''' = 1\n", "t = {a = 1, \"\"\"b\"\"\" = 2}\n"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "k.toml", d) == nullptr, text);
+    CHECK_TEXT(has_line(d, "TOML syntax error: a multi-line string where a key is expected"), d.text().c_str());
+  }
+  Diagnostics ml;
+  CHECK_TEXT(Document::parse_text("a = '''x'''\nb = [\"\"\"y\"\"\", '''z''']\nc = {d = '''w'''}\ne = 1\n",
+                                  "ml.toml", ml) != nullptr,
+             ml.text().c_str());
   std::string err;
   FileBundle files;
   CHECK(!files.parse("[.x]\n", err).has_value());
