@@ -146,6 +146,20 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   // actuates; transports that decode crew messages (CAN) hand them over via crew().submit.
   t->crew_ = std::make_unique<kernel::crew::Arbiter>(cfg.crew, t->controls_, t->ownship_,
                                                      t->kernel_->rejections());
+  // Order ranges from the vehicle (issue 14): rpm to +-MAX_RPM, each surface to its limit,
+  // for every source alike (scenario, CAN, DDS, autohelm): beyond them the field's rule
+  // (clamp) applies and the order is counted (crew.clamped).
+  if (cfg.vehicle.loaded && !cfg.scripted_ownship.enabled) {
+    const auto& vp = cfg.vehicle.vehicle.params;
+    constexpr double kToDeg = 180.0 / 3.14159265358979323846;
+    using kernel::Field;
+    t->crew_->set_range(Field::kRpm, -vp.max_rpm, vp.max_rpm);
+    t->crew_->set_range(Field::kRudderDeg, -vp.actuators.rudder_limit_rad * kToDeg, vp.actuators.rudder_limit_rad * kToDeg);
+    t->crew_->set_range(Field::kSternPlanesDeg, -vp.actuators.stern_planes_limit_rad * kToDeg,
+                        vp.actuators.stern_planes_limit_rad * kToDeg);
+    t->crew_->set_range(Field::kFairwaterPlanesDeg, -vp.actuators.fairwater_planes_limit_rad * kToDeg,
+                        vp.actuators.fairwater_planes_limit_rad * kToDeg);
+  }
   {
     std::string err;
     if (!t->crew_->configure(err)) diag.error(cfg.crew.keys_path, 0, "", err);

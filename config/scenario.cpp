@@ -79,7 +79,15 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
       double v = 0;
       switch (fi.kind) {
         case kernel::FieldKind::kNumber:
-          v = o.number(fi.name, fi.min, fi.max);
+          // The vehicle bounds rpm and the surfaces (issue 14: the arbiter takes their ranges
+          // from the vehicle file; an order beyond them is clamped and counted at run time), so
+          // the scenario accepts any finite order for those; the others keep their field range.
+          if (fi.field == kernel::Field::kRpm || fi.field == kernel::Field::kRudderDeg ||
+              fi.field == kernel::Field::kSternPlanesDeg || fi.field == kernel::Field::kFairwaterPlanesDeg) {
+            v = o.number(fi.name, -1e6, 1e6);
+          } else {
+            v = o.number(fi.name, fi.min, fi.max);
+          }
           break;
         case kernel::FieldKind::kBool:
           v = o.boolean(fi.name) ? 1.0 : 0.0;

@@ -407,7 +407,7 @@ void Arbiter::apply_control(const CrewMessage& m, const TickContext& ctx) noexce
       continue;
     }
     double v = 0;
-    switch (apply_range(f, m.fields[i].value, v)) {
+    switch (range(f, m.fields[i].value, v)) {
       case RangeOutcome::kRefused:
         refuse(r_out_of_range_, subj, ctx, "value outside the field's range");
         continue;
@@ -432,7 +432,7 @@ void Arbiter::run_autohelm(const TickContext& ctx) noexcept {
     auto take = [&](Field f, double v) {
       if ((orders_given_ & (uint64_t{1} << static_cast<unsigned>(f))) == 0) {
         double out = 0;
-        if (apply_range(f, v, out) != RangeOutcome::kRefused) set_field(f, out);
+        if (range(f, v, out) != RangeOutcome::kRefused) set_field(f, out);
         orders_given_ |= uint64_t{1} << static_cast<unsigned>(f);
       }
     };
@@ -452,14 +452,14 @@ void Arbiter::run_autohelm(const TickContext& ctx) noexcept {
                               ctl_.get(Field::kOrderedSpeedKn)};
   const HelmCommand c = autohelm_.compute(own_, orders, ctx.dt_s);
   double v = 0;
-  if (apply_range(Field::kRudderDeg, c.rudder_deg, v) != RangeOutcome::kRefused) set_field(Field::kRudderDeg, v);
-  if (apply_range(Field::kSternPlanesDeg, c.stern_planes_deg, v) != RangeOutcome::kRefused) {
+  if (range(Field::kRudderDeg, c.rudder_deg, v) != RangeOutcome::kRefused) set_field(Field::kRudderDeg, v);
+  if (range(Field::kSternPlanesDeg, c.stern_planes_deg, v) != RangeOutcome::kRefused) {
     set_field(Field::kSternPlanesDeg, v);
   }
-  if (apply_range(Field::kFairwaterPlanesDeg, c.fairwater_planes_deg, v) != RangeOutcome::kRefused) {
+  if (range(Field::kFairwaterPlanesDeg, c.fairwater_planes_deg, v) != RangeOutcome::kRefused) {
     set_field(Field::kFairwaterPlanesDeg, v);
   }
-  if (apply_range(Field::kRpm, c.rpm, v) != RangeOutcome::kRefused) set_field(Field::kRpm, v);
+  if (range(Field::kRpm, c.rpm, v) != RangeOutcome::kRefused) set_field(Field::kRpm, v);
   set_field(Field::kEot, eot_for_speed(cfg_.eot_speeds_kn, orders.speed_kn));
 }
 

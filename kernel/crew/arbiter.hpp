@@ -74,6 +74,14 @@ class Arbiter final : public Component {
 
   // Configure phase: keys into the authenticator, reasons registered. False and `error`.
   [[nodiscard]] bool configure(std::string& error);
+  // Configure phase: the range of a number field for this vehicle (rpm to +-MAX_RPM, the
+  // surfaces to their limits: issue 14), in place of the field's generic range. Orders
+  // beyond it get the field's rule (clamped or refused) and are counted like any other.
+  void set_range(Field f, double min, double max) noexcept {
+    range_min_[static_cast<size_t>(f)] = min;
+    range_max_[static_cast<size_t>(f)] = max;
+  }
+  [[nodiscard]] double range_max(Field f) const noexcept { return range_max_[static_cast<size_t>(f)]; }
   // Configure phase: a ring of master states for one reader thread (CAN, DDS emitters).
   MasterRing* add_master_reader();
   // Configure phase: the sensors' readout (kernel/sensors), copied into every master state.
@@ -127,6 +135,20 @@ class Arbiter final : public Component {
 
  private:
   const IoAlarms* io_alarms_ = nullptr;
+  [[nodiscard]] RangeOutcome range(Field f, double v, double& out) const noexcept {
+    const auto i = static_cast<size_t>(f);
+    return apply_range(f, v, out, range_min_[i], range_max_[i]);
+  }
+  std::array<double, kFieldCount> range_min_ = [] {
+    std::array<double, kFieldCount> a{};
+    for (size_t i = 0; i < kFieldCount; ++i) a[i] = kFields[i].min;
+    return a;
+  }();
+  std::array<double, kFieldCount> range_max_ = [] {
+    std::array<double, kFieldCount> a{};
+    for (size_t i = 0; i < kFieldCount; ++i) a[i] = kFields[i].max;
+    return a;
+  }();
   struct Station {
     StationId id = kNoStation;
     int64_t last_seen_ns = 0;

@@ -193,8 +193,13 @@ enum class RangeOutcome : uint8_t { kInRange, kClamped, kRefused };
 // Bools, enums and events must be integral and within [min, max] (else refused).
 inline constexpr double kMaxWrapDeg = 3600.0;  // kWrap360: larger magnitudes are refused
 
-constexpr RangeOutcome apply_range(Field f, double v, double& out) noexcept {
-  const FieldInfo& fi = kernel::info(f);
+// `min`, `max`: the range in force (the field's own, or the vehicle's: Arbiter::set_range).
+constexpr RangeOutcome apply_range(Field f, double v, double& out, double min, double max) noexcept {
+  struct Bounds {
+    FieldKind kind;
+    double min, max;
+  };
+  const Bounds fi{kernel::info(f).kind, min, max};
   if (!(v == v) || v > 1e300 || v < -1e300) return RangeOutcome::kRefused;  // NaN, inf
   if (fi.kind != FieldKind::kNumber) {
     if (v < fi.min || v > fi.max) return RangeOutcome::kRefused;  // before the integer cast
@@ -233,6 +238,9 @@ constexpr RangeOutcome apply_range(Field f, double v, double& out) noexcept {
       return RangeOutcome::kInRange;
   }
   return RangeOutcome::kRefused;
+}
+constexpr RangeOutcome apply_range(Field f, double v, double& out) noexcept {
+  return apply_range(f, v, out, kernel::info(f).min, kernel::info(f).max);
 }
 
 }  // namespace keel::kernel::crew
