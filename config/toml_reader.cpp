@@ -12,9 +12,38 @@
 #include "io/regular_file.hpp"
 
 namespace keel::config {
+namespace {
+
+std::vector<std::string_view> split_lines(std::string_view s) {
+  std::vector<std::string_view> out;
+  while (!s.empty()) {
+    const size_t nl = s.find('\n');
+    out.push_back(s.substr(0, nl));
+    if (nl == std::string_view::npos) break;
+    s.remove_prefix(nl + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+void Diagnostics::append(const Diagnostics& other) {
+  lines_.insert(lines_.end(), other.lines_.begin(), other.lines_.end());
+  warnings_.insert(warnings_.end(), other.warnings_.begin(), other.warnings_.end());
+}
+
+void Diagnostics::add_line(std::string line) { lines_.push_back(std::move(line)); }
 
 void Diagnostics::error(std::string_view file, uint32_t line, std::string_view key,
                         std::string_view what) {
+  // A message that already names its place ("k.toml:8: station[0].key: ...", from a reader
+  // that located it) is kept as it is: "k.toml:0: k.toml:8: ..." said the file twice.
+  if (key.empty() && !file.empty() && what.size() > file.size() && what.substr(0, file.size()) == file &&
+      what[file.size()] == ':') {
+    std::string_view rest = what;
+    for (const auto line_text : split_lines(rest)) lines_.emplace_back(line_text);
+    return;
+  }
   std::string s(file);
   s += ':';
   s += std::to_string(line);
@@ -91,24 +120,26 @@ std::optional<double> as_number(const toml::node& n) {
 
 namespace {
 
-// Two defects of toml++ 3.3.0 (Debian 12), both found by the crew fuzz target (issue 16):
+// Three defects of toml++ 3.3.0 (Debian 12), found by the crew and scenario fuzz targets (issue 16):
 //  - it asserts, aborting the process, when a table header's first key does not start
 //    with a key character or a quote ("[.a]", "[[=", "[ [a]]", "[[[1]]]"; fixed upstream in
 //    marzer/tomlplusplus#301): `keel check-config` of a file holding "[.a]" died of SIGABRT;
+//  - it asserts too on a '}' inside an array where a value may stand ("x = [1, }]");
 //  - a non-ASCII character where it looks for whitespace (outside strings and comments,
 //    e.g. "z\u045Cm = 1") reaches TOML_UNREACHABLE in is_non_ascii_horizontal_whitespace:
 //    undefined behaviour (UBSan: "execution reached an unreachable program point").
 // Every parse is screened first. TOML allows non-ASCII text only in strings and comments
-// (and a leading byte-order mark), and a header must start with a key, so the screen
-// refuses nothing valid; it follows strings, comments and brackets so that only the lines
-// toml++ reads as table headers are checked. Returns the line and what is wrong, or nullopt.
+// (and a leading byte-order mark), a header must start with a key and an array cannot
+// hold a '}', so the screen refuses nothing valid; it follows strings, comments and
+// brackets so that only the lines toml++ reads as table headers are checked. Returns the
+// line and what is wrong, or nullopt.
 std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) {
   auto key_start = [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
            c == '"' || c == '\'';
   };
   const size_t n = t.size();
-  size_t depth = 0;  // open [ and { of values
+  std::string open;  // the [ and { of values not yet closed, innermost last
   bool line_start = true;
   uint32_t line = 1;
   for (size_t i = 0; i < n;) {
@@ -123,7 +154,7 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       ++i;
       continue;
     }
-    if (line_start && depth == 0 && c == '[') {
+    if (line_start && open.empty() && c == '[') {
       size_t j = i + 1;
       if (j < n && t[j] == '[') ++j;
       while (j < n && (t[j] == ' ' || t[j] == '\t')) ++j;
@@ -169,9 +200,12 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       return std::make_pair(line, std::string("non-ASCII character outside a string or comment"));
     }
     if (c == '[' || c == '{') {
-      ++depth;
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
+      open.push_back(c);
+    } else if ((c == ']' || c == '}') && !open.empty()) {
+      if (c == '}' && open.back() == '[') {
+        return std::make_pair(line, std::string("'}' inside an array (a value, ',' or ']' expected)"));
+      }
+      open.pop_back();
     }
     ++i;
   }

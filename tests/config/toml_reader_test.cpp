@@ -110,6 +110,17 @@ TEST(TomlReader, ATableHeaderWithoutAKeyIsASyntaxErrorNotAnAbort) {
       "\xef\xbb\xbf# \xd1\x9c\na = \"\xd1\x9c\" # \xe3\x80\x80\nb = '''\n\xd1\x9c'''\n", "u.toml", u);
   CHECK_TEXT(utf8 != nullptr, u.text().c_str());
   CHECK_EQUAL(std::string("\xd1\x9c"), utf8->root().string("a"));
+  // Regression (tools/fuzz/scenario): "x =[}" asserted in toml++'s parse_value.
+  for (const char* text : {"x =[}[#on\n", "x = [1, }]\n", "x = {b = [}]}\n", "x = [ # c\n } ]\n"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "a.toml", d) == nullptr, text);
+    CHECK_TEXT(d.lines().size() == 1 && d.lines()[0].rfind("a.toml:", 0) == 0 &&
+                   has_line(d, "TOML syntax error: '}' inside an array"),
+               d.text().c_str());
+  }
+  Diagnostics nested;
+  CHECK_TEXT(Document::parse_text("x = [{a = [1, {b = 2}]}, {c = \"}\"}]\n", "a.toml", nested) != nullptr,
+             nested.text().c_str());
   std::string err;
   FileBundle files;
   CHECK(!files.parse("[.x]\n", err).has_value());
@@ -146,4 +157,20 @@ TEST(TomlReader, FileBundleServesRecordedFilesInReplay) {
   CHECK(again.has_value());
   STRCMP_EQUAL(text->c_str(), again->c_str());
   CHECK_FALSE(replay.get("config/not-recorded.toml").has_value());  // replays never read disk
+}
+
+// Issue 15 item 15: "k.toml:0: k.toml:8: ..." said the place twice. A message that already
+// names its file keeps its own location (each of its lines); any other gets file:line.
+TEST(TomlReader, AMessageThatNamesItsPlaceIsNotPrefixedAgain) {
+  Diagnostics d;
+  d.error("k.toml", 0, "", "k.toml:8: station[0].key: bad\nk.toml:9: station[0].id: bad");
+  d.error("k.toml", 0, "", "k.toml: permissions 0644 let group or others read the crew keys");
+  d.error("k.toml", 3, "", "k.tomlish: not a location");
+  d.error("k.toml", 0, "key", "k.toml:8: with a key it is a plain message");
+  LONGS_EQUAL(5, d.lines().size());
+  STRCMP_EQUAL("k.toml:8: station[0].key: bad", d.lines()[0].c_str());
+  STRCMP_EQUAL("k.toml:9: station[0].id: bad", d.lines()[1].c_str());
+  STRCMP_EQUAL("k.toml: permissions 0644 let group or others read the crew keys", d.lines()[2].c_str());
+  STRCMP_EQUAL("k.toml:3: k.tomlish: not a location", d.lines()[3].c_str());
+  STRCMP_EQUAL("k.toml:0: key: k.toml:8: with a key it is a plain message", d.lines()[4].c_str());
 }
