@@ -1,5 +1,7 @@
 #include "config/toml_reader.hpp"
 
+#include <cstdio>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -142,6 +144,7 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
   std::string open;  // the [ and { of values not yet closed, innermost last
   bool line_start = true;
   bool after_eq = false;  // a value is expected or being read (after '=' on this key/value line)
+  char prev = '\n';       // the last character that was not a space or a tab
   uint32_t line = 1;
   for (size_t i = 0; i < n;) {
     const char c = t[i];
@@ -150,6 +153,11 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       ++i;
       line_start = true;
       if (open.empty()) after_eq = false;
+      prev = '\n';
+      continue;
+    }
+    if (c == ' ' || c == '\t') {
+      ++i;
       continue;
     }
     if (line_start && (c == ' ' || c == '\t' || c == '\r')) {
@@ -168,6 +176,7 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       }
       i = j;
       line_start = false;
+      prev = '[';
       continue;
     }
     line_start = false;
@@ -176,6 +185,15 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       continue;
     }
     if (c == '"' || c == '\'') {
+      // A string starts a key or a value, nowhere else ("x=1'..." went on into undefined
+      // behaviour in toml++ 3.3.0 when non-ASCII text followed: tools/fuzz/scenario).
+      if (prev != '\n' && prev != '=' && prev != '[' && prev != '{' && prev != ',' && prev != '.') {
+        char what[48];
+        std::snprintf(what, sizeof what, prev > 0x20 && prev < 0x7f ? "a string after '%c'" : "a string after byte 0x%02x",
+                      prev > 0x20 && prev < 0x7f ? prev : static_cast<unsigned char>(prev));
+        return std::make_pair(line, std::string(what) + ", where no key or value can start");
+      }
+      prev = c;
       const bool basic = c == '"';
       if (i + 2 < n && t[i + 1] == c && t[i + 2] == c) {  // multi-line string
         // Only a value can be one: where a key is expected, toml++ 3.3.0 reads on from here
@@ -205,6 +223,7 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
       }
       return std::make_pair(line, std::string("non-ASCII character outside a string or comment"));
     }
+    prev = c;
     if (c == '=') {
       after_eq = true;
     } else if (c == '{' || (c == ',' && !open.empty() && open.back() == '{')) {

@@ -123,10 +123,16 @@ TEST(TomlReader, ATableHeaderWithoutAKeyIsASyntaxErrorNotAnAbort) {
              nested.text().c_str());
   // Regression (tools/fuzz/scenario): ''' where a key is expected read on into
   // undefined behaviour in toml++; a multi-line string is only ever a value.
-  for (const char* text : {"x = 1\n\x11'''s\n\xde\n", "'''a''' = 1\n", "t = {a = 1, \"\"\"b\"\"\" = 2}\n"}) {
+  for (const char* text : {"'''a''' = 1\n", "t = {a = 1, \"\"\"b\"\"\" = 2}\n"}) {
     Diagnostics d;
     CHECK_TEXT(Document::parse_text(text, "k.toml", d) == nullptr, text);
     CHECK_TEXT(has_line(d, "TOML syntax error: a multi-line string where a key is expected"), d.text().c_str());
+  }
+  // ... and a string right after a value ("x=1'" then non-ASCII text: the same UB).
+  for (const char* text : {"x=1'\xc6\x8c", "x = 1 'a'\n", "x = 1\n\x11'''s\n\xde\n", "[a] 'b'\n"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "q.toml", d) == nullptr, text);
+    CHECK_TEXT(has_line(d, "where no key or value can start"), d.text().c_str());
   }
   Diagnostics ml;
   CHECK_TEXT(Document::parse_text("a = '''x'''\nb = [\"\"\"y\"\"\", '''z''']\nc = {d = '''w'''}\ne = 1\n",
