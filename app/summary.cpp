@@ -536,6 +536,12 @@ std::string summary_json(Topology& topo) {
     c["error_frames"] = cc.error_frames();
     c["bus_off_events"] = cc.bus_off_events();
     c["bus_state"] = hal::bus_state_name(cc.bus_state());
+    // A remote bridge's own report of its bus (cannelloni error frames): advisory.
+    c["remote_bus"] = {{"advisory", true},
+                       {"state", hal::bus_state_name(cc.remote_bus_state())},
+                       {"reason", panels_can::remote_bus_reason_name(cc.remote_bus_reason())},
+                       {"error_frames", cc.remote_error_frames()},
+                       {"bus_off_reports", cc.remote_bus_off_reports()}};
     nlohmann::ordered_json st = nlohmann::ordered_json::object();
     for (uint8_t id = 1; id < 16; ++id) {
       const auto& s = cc.station(id);
@@ -553,6 +559,9 @@ std::string summary_json(Topology& topo) {
                   {"state", hal::bus_state_name(bus->port().state())},
                   {"rx_frames", p.rx_frames.load()},
                   {"rx_error_frames", p.rx_error_frames.load()},
+                  {"rx_remote_error_frames", p.rx_remote_error_frames.load()},
+                  {"remote_state", hal::bus_state_name(bus->port().remote_state())},
+                  {"remote_bus_off", p.remote_bus_off.load()},
                   {"rx_filtered", p.rx_filtered.load()},
                   {"rx_malformed", p.rx_malformed.load()},
                   {"rx_os_dropped", p.rx_os_dropped.load()},

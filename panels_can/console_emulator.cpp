@@ -334,6 +334,8 @@ void ConsoleEmulator::on_frame(const hal::CanFrame& f, int64_t now_ms) noexcept 
       v.alarm_bench_mode = u8(s::alarm_bench_mode) != 0;
       v.alarm_no_keys = u8(s::alarm_no_keys) != 0;
       v.bus_state = u8(s::bus_state);
+      v.remote_bus_state = u8(s::remote_bus_state);
+      v.remote_bus_reason = u8(s::remote_bus_reason);
       v.lost_station = u8(s::lost_station);
       v.refused_total = static_cast<uint32_t>(get_raw(f.payload(), m->signals[s::refused_total]));
       break;

@@ -72,6 +72,7 @@ struct MasterView {
   bool alarm_console_lost = false, alarm_inputs_refused = false, alarm_autohelm = false;
   bool alarm_bench_mode = false, alarm_no_keys = false;
   uint8_t bus_state = 0;
+  uint8_t remote_bus_state = 0, remote_bus_reason = 0;  // advisory: a bridge's report
   uint8_t lost_station = kHolderNone;
   uint32_t refused_total = 0;
   struct Station {

@@ -32,7 +32,29 @@ double wrap360(double deg) noexcept {
   return w;
 }
 
+RemoteBusReason reason_of(const hal::CanFrame& f) noexcept {
+  if ((f.id & hal::kCanErrBusOff) != 0) return RemoteBusReason::kBusOff;
+  if ((f.id & hal::kCanErrRestarted) != 0) return RemoteBusReason::kRestarted;
+  if ((f.id & hal::kCanErrController) != 0) return RemoteBusReason::kController;
+  if ((f.id & hal::kCanErrNoAck) != 0) return RemoteBusReason::kNoAck;
+  if ((f.id & (hal::kCanErrBusError | hal::kCanErrProtocol)) != 0) return RemoteBusReason::kBusError;
+  return RemoteBusReason::kOther;
+}
+
 }  // namespace
+
+const char* remote_bus_reason_name(RemoteBusReason r) noexcept {
+  switch (r) {
+    case RemoteBusReason::kNone: return "none";
+    case RemoteBusReason::kBusOff: return "bus_off";
+    case RemoteBusReason::kController: return "controller";
+    case RemoteBusReason::kRestarted: return "restarted";
+    case RemoteBusReason::kNoAck: return "no_ack";
+    case RemoteBusReason::kBusError: return "bus_error";
+    case RemoteBusReason::kOther: return "other";
+  }
+  return "?";
+}
 
 CanConsoles::CanConsoles(const ConsolesConfig& cfg, crew::Arbiter& arbiter, kernel::Rejections& rejections)
     : cfg_(cfg), arbiter_(arbiter), rej_(rejections) {
@@ -50,6 +72,17 @@ void CanConsoles::refuse(kernel::ReasonId r, uint32_t id, const kernel::TickCont
 }
 
 void CanConsoles::on_error_frame(const hal::CanFrame& f, int64_t now_ns) noexcept {
+  if (f.bridged()) {  // a remote bridge's report of its bus: advisory only
+    ++remote_error_frames_;
+    remote_reason_ = reason_of(f);
+    const hal::BusState s = hal::next_bus_state(remote_bus_state_, f);
+    if (s == hal::BusState::kBusOff) {
+      last_remote_bus_off_ns_ = now_ns;
+      if (remote_bus_state_ != hal::BusState::kBusOff) ++remote_bus_off_reports_;
+    }
+    remote_bus_state_ = s;
+    return;
+  }
   ++error_frames_;
   if ((f.id & hal::kCanErrBusOff) != 0) {
     last_bus_off_ns_ = now_ns;
@@ -83,6 +116,7 @@ void CanConsoles::on_input(const kernel::InputView& in, const kernel::TickContex
   }
   // A frame got through: a bus Keel saw go off is evidently back.
   if (bus_state_ == hal::BusState::kBusOff) bus_state_ = hal::BusState::kActive;
+  if (remote_bus_state_ == hal::BusState::kBusOff) remote_bus_state_ = hal::BusState::kActive;
   if (f.id < kConsoleIdFirst || f.id > kConsoleIdLast) return;  // not console traffic
   if (f.extended() || f.remote()) {
     refuse(r_unknown_id_, f.id, ctx, f.remote() ? "remote frame in the console range" : "29-bit id in the console range");
@@ -418,6 +452,8 @@ size_t CanMasterOut::encode_master(const crew::MasterState& ms, std::span<hal::C
     put(b, s::alarm_bench_mode, (ms.alarms & crew::kAlarmBenchMode) ? 1 : 0);
     put(b, s::alarm_no_keys, (ms.alarms & crew::kAlarmNoKeys) ? 1 : 0);
     put(b, s::bus_state, static_cast<double>(bus));
+    put(b, s::remote_bus_state, static_cast<double>(in_.shown_remote_bus_state(ms.t_sample_ns)));
+    put(b, s::remote_bus_reason, static_cast<double>(in_.remote_bus_reason()));
     put(b, s::lost_station, ms.lost_station);
     put(b, s::refused_total, static_cast<double>(ms.refused_total));
     emit_frame(b);
@@ -449,12 +485,14 @@ void CanMasterOut::emit(const kernel::TickContext& ctx) noexcept {
   const bool due = last_master_ns_ < 0 || t - last_master_ns_ >= period_ns;
   // A change of the controls, the holders or the bus state is sent at once (rate-limited).
   const hal::BusState shown = in_.shown_bus_state(t);
-  const bool changed = (gen != last_generation_ || shown != last_bus_state_) &&
+  const hal::BusState shown_remote = in_.shown_remote_bus_state(t);
+  const bool changed = (gen != last_generation_ || shown != last_bus_state_ || shown_remote != last_remote_bus_state_) &&
                        (last_change_ns_ < 0 || t - last_change_ns_ >= gap_ns);
   if (!due && !changed) return;
   if (changed) last_change_ns_ = t;
   last_generation_ = gen;
   last_bus_state_ = shown;
+  last_remote_bus_state_ = shown_remote;
   last_master_ns_ = t;
   std::array<hal::CanFrame, 27 + crew::kMaxStations + 1> frames{};
   const size_t n = encode_master(arbiter_.last_master(), frames);
@@ -480,6 +518,11 @@ void CanConsoles::hash_state(kernel::StateHasher& h) const noexcept {
   h.u64(bus_off_events_);
   h.u64(frames_coalesced_);
   h.i64(last_bus_off_ns_);
+  h.value(remote_bus_state_);
+  h.value(remote_reason_);
+  h.u64(remote_error_frames_);
+  h.u64(remote_bus_off_reports_);
+  h.i64(last_remote_bus_off_ns_);
 }
 
 void CanConsoles::status(kernel::StatusFigures& out) const noexcept {

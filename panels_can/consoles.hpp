@@ -31,7 +31,12 @@
 //    Frames outside the console range (other traffic on a shared bus, master-state
 //    echoes) are ignored without counting.
 //  - error frames: the bus state (active/warning/passive/bus-off), shown in MsCrew.
-// State hash: bus state, error-frame, accepted and coalesced counts (all follow from inputs).
+//    An error frame flagged kCanBridged came from a remote bridge (a cannelloni peer): it
+//    reports the peer's bus, unauthenticated, so it is advisory: counted (remote error
+//    frames, remote bus-off reports) and shown as MsCrew remote_bus_state with its reason
+//    (the error class), never as Keel's bus_state nor its bus-off alarm (issue 15, item 11).
+// State hash: bus state, remote bus state, error-frame, accepted and coalesced counts (all
+// follow from inputs).
 //
 // CanMasterOut. Outputs (emit phase): the master-state frames 0x500..0x507 to the CanTx
 // every master_period_ms and when the master state's control_generation or the bus state
@@ -64,6 +69,13 @@ struct ConsoleStationStats {
   uint8_t console_kind = 0;        // from its heartbeat
 };
 
+// Why a remote bridge's bus state is what it is: the error class of its last error frame
+// (MsCrew remote_bus_reason).
+enum class RemoteBusReason : uint8_t {
+  kNone = 0, kBusOff = 1, kController = 2, kRestarted = 3, kNoAck = 4, kBusError = 5, kOther = 6
+};
+const char* remote_bus_reason_name(RemoteBusReason r) noexcept;
+
 class CanConsoles final : public kernel::Component {
  public:
   CanConsoles(const ConsolesConfig& cfg, kernel::crew::Arbiter& arbiter, kernel::Rejections& rejections);
@@ -82,6 +94,15 @@ class CanConsoles final : public kernel::Component {
     return last_bus_off_ns_ >= 0 && now_ns - last_bus_off_ns_ < kBusOffHold_ns ? hal::BusState::kBusOff : bus_state_;
   }
   static constexpr int64_t kBusOffHold_ns = 2'000'000'000;
+  // The remote bridge's reported bus state (advisory), held in bus-off the same way.
+  [[nodiscard]] hal::BusState remote_bus_state() const noexcept { return remote_bus_state_; }
+  [[nodiscard]] hal::BusState shown_remote_bus_state(int64_t now_ns) const noexcept {
+    return last_remote_bus_off_ns_ >= 0 && now_ns - last_remote_bus_off_ns_ < kBusOffHold_ns ? hal::BusState::kBusOff
+                                                                                            : remote_bus_state_;
+  }
+  [[nodiscard]] RemoteBusReason remote_bus_reason() const noexcept { return remote_reason_; }
+  [[nodiscard]] uint64_t remote_error_frames() const noexcept { return remote_error_frames_; }
+  [[nodiscard]] uint64_t remote_bus_off_reports() const noexcept { return remote_bus_off_reports_; }
   [[nodiscard]] uint64_t frames_in() const noexcept { return frames_in_; }
   [[nodiscard]] uint64_t frames_accepted() const noexcept { return frames_accepted_; }
   [[nodiscard]] uint64_t frames_coalesced() const noexcept { return frames_coalesced_; }
@@ -115,6 +136,11 @@ class CanConsoles final : public kernel::Component {
   uint64_t bus_off_events_ = 0;
   uint64_t frames_coalesced_ = 0;
   int64_t last_bus_off_ns_ = -1;
+  hal::BusState remote_bus_state_ = hal::BusState::kActive;
+  RemoteBusReason remote_reason_ = RemoteBusReason::kNone;
+  uint64_t remote_error_frames_ = 0;
+  uint64_t remote_bus_off_reports_ = 0;
+  int64_t last_remote_bus_off_ns_ = -1;
   std::array<ConsoleStationStats, 16> stations_{};
   // This tick's staged control inputs, by (station, message); order = first arrival.
   std::array<Staged, 16 * kStagedMessages> staged_{};
@@ -147,6 +173,7 @@ class CanMasterOut final : public kernel::Component {
   int64_t last_change_ns_ = -1;
   uint64_t last_generation_ = ~uint64_t{0};
   hal::BusState last_bus_state_ = hal::BusState::kActive;
+  hal::BusState last_remote_bus_state_ = hal::BusState::kActive;
   uint64_t frames_out_ = 0;
   uint64_t tx_refused_ = 0;
 };

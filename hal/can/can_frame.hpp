@@ -25,8 +25,12 @@ enum CanFlag : uint8_t {
   kCanFd = 0x08,        // CAN FD frame
   kCanBrs = 0x10,       // FD bit rate switch
   kCanEsi = 0x20,       // FD error state indicator
+  // An error frame that came through a remote bridge (a cannelloni peer): it reports the
+  // remote bus as the peer says, unauthenticated, so it is advisory and never drives
+  // Keel's own bus state or bus-off alarm (issue 15, item 11). Only on error frames.
+  kCanBridged = 0x40,
 };
-inline constexpr uint8_t kCanKnownFlags = 0x3F;
+inline constexpr uint8_t kCanKnownFlags = 0x7F;
 
 inline constexpr uint32_t kCanSffMask = 0x7FFU;
 inline constexpr uint32_t kCanEffMask = 0x1FFFFFFFU;
@@ -69,6 +73,7 @@ struct CanFrame {
   [[nodiscard]] bool fd() const noexcept { return (flags & kCanFd) != 0; }
   [[nodiscard]] bool error() const noexcept { return (flags & kCanError) != 0; }
   [[nodiscard]] bool remote() const noexcept { return (flags & kCanRemote) != 0; }
+  [[nodiscard]] bool bridged() const noexcept { return (flags & kCanBridged) != 0; }
   [[nodiscard]] std::span<const uint8_t> payload() const noexcept { return {data.data(), len}; }
 };
 
@@ -106,6 +111,7 @@ constexpr uint8_t fd_dlc_to_len(uint8_t dlc) noexcept {
 // True when the frame is well formed (id fits its format, length fits its kind).
 constexpr bool valid(const CanFrame& f) noexcept {
   if ((f.flags & ~kCanKnownFlags) != 0) return false;
+  if ((f.flags & kCanBridged) != 0 && !f.error()) return false;
   if (f.error()) return f.len == kCanMaxLen && (f.id & ~kCanEffMask) == 0 && !f.fd();
   if ((f.id & ~(f.extended() ? kCanEffMask : kCanSffMask)) != 0) return false;
   if (f.fd()) return !f.remote() && valid_fd_len(f.len);

@@ -18,31 +18,42 @@ const char* bus_state_name(BusState s) noexcept {
   return "?";
 }
 
+BusState next_bus_state(BusState before, const CanFrame& f) noexcept {
+  if ((f.id & kCanErrBusOff) != 0) return BusState::kBusOff;
+  if ((f.id & kCanErrRestarted) != 0) return BusState::kActive;
+  if ((f.id & kCanErrController) != 0 && before != BusState::kBusOff) {
+    const uint8_t c = f.data[1];
+    if ((c & (kCanCtrlRxPassive | kCanCtrlTxPassive)) != 0) return BusState::kPassive;
+    if ((c & (kCanCtrlRxWarning | kCanCtrlTxWarning)) != 0) return BusState::kWarning;
+    if ((c & kCanCtrlActive) != 0) return BusState::kActive;
+  }
+  return before;
+}
+
 void CanPort::note_error_frame(const CanFrame& f) noexcept {
   counters_.rx_error_frames.fetch_add(1, std::memory_order_relaxed);
   const BusState before = state_.load(std::memory_order_relaxed);
-  BusState s = before;
-  if ((f.id & kCanErrBusOff) != 0) {
-    s = BusState::kBusOff;
-  } else if ((f.id & kCanErrRestarted) != 0) {
-    s = BusState::kActive;
-  } else if ((f.id & kCanErrController) != 0 && before != BusState::kBusOff) {
-    const uint8_t c = f.data[1];
-    if ((c & (kCanCtrlRxPassive | kCanCtrlTxPassive)) != 0) {
-      s = BusState::kPassive;
-    } else if ((c & (kCanCtrlRxWarning | kCanCtrlTxWarning)) != 0) {
-      s = BusState::kWarning;
-    } else if ((c & kCanCtrlActive) != 0) {
-      s = BusState::kActive;
-    }
-  }
+  const BusState s = next_bus_state(before, f);
   if (s == before) return;
   if (s == BusState::kBusOff) counters_.bus_off.fetch_add(1, std::memory_order_relaxed);
   if (before == BusState::kBusOff) counters_.restarts.fetch_add(1, std::memory_order_relaxed);
   state_.store(s, std::memory_order_relaxed);
 }
 
+void CanPort::note_remote_error_frame(const CanFrame& f) noexcept {
+  counters_.rx_remote_error_frames.fetch_add(1, std::memory_order_relaxed);
+  const BusState before = remote_state_.load(std::memory_order_relaxed);
+  const BusState s = next_bus_state(before, f);
+  if (s == BusState::kBusOff && before != BusState::kBusOff) {
+    counters_.remote_bus_off.fetch_add(1, std::memory_order_relaxed);
+  }
+  remote_state_.store(s, std::memory_order_relaxed);
+}
+
 void CanPort::note_traffic() noexcept {
+  if (remote_state_.load(std::memory_order_relaxed) == BusState::kBusOff) {
+    remote_state_.store(BusState::kActive, std::memory_order_relaxed);
+  }
   if (state_.load(std::memory_order_relaxed) == BusState::kBusOff) {
     counters_.restarts.fetch_add(1, std::memory_order_relaxed);
     state_.store(BusState::kActive, std::memory_order_relaxed);

@@ -6,7 +6,10 @@
 //    interface or address. Everything else is run phase: non-blocking, allocation-free.
 //  - receive() returns at once with up to out.size() frames (batched: one recvmmsg on
 //    the socket backends). Error frames are returned too (kCanError) and also drive the
-//    port's bus state. Acceptance filters are applied in the backend (in the kernel for
+//    port's bus state, except on a remote bridge (cannelloni): there an error frame reports
+//    the peer's bus, unauthenticated, so it is counted and kept as the advisory
+//    remote_state() (note_remote_error_frame), flagged kCanBridged for the caller, and
+//    never drives state() (bus-off would pause Keel's sending). Acceptance filters are applied in the backend (in the kernel for
 //    SocketCAN, in the port for the others), so rejected ids never reach the caller.
 //  - send() returns at once with how many of `frames` the transport accepted (in order);
 //    the rest found the transmit queue full and stay with the caller, whose policy
@@ -36,6 +39,9 @@ struct CanFilter {
 
 enum class BusState : uint8_t { kActive = 0, kWarning = 1, kPassive = 2, kBusOff = 3 };
 const char* bus_state_name(BusState s) noexcept;
+// The bus state after error frame `f` (CAN_ERR_BUSOFF, _RESTARTED, controller status) from
+// `before`; `before` when the frame says nothing about the state.
+BusState next_bus_state(BusState before, const CanFrame& f) noexcept;
 
 struct CanPortConfig {
   std::vector<CanFilter> filters;
@@ -52,6 +58,8 @@ struct CanPortConfig {
 struct CanPortCounters {
   std::atomic<uint64_t> rx_frames{0};
   std::atomic<uint64_t> rx_error_frames{0};
+  std::atomic<uint64_t> rx_remote_error_frames{0};  // from a remote bridge: advisory only
+  std::atomic<uint64_t> remote_bus_off{0};          // the peer's reports of entering bus-off
   std::atomic<uint64_t> rx_filtered{0};     // refused by an acceptance filter in the port
   std::atomic<uint64_t> rx_malformed{0};    // bad datagram or frame from the transport
   std::atomic<uint64_t> rx_os_dropped{0};   // dropped by the OS queue (SO_RXQ_OVFL)
@@ -81,16 +89,21 @@ class CanPort {
   virtual bool restart() noexcept { return false; }
 
   [[nodiscard]] BusState state() const noexcept { return state_.load(std::memory_order_relaxed); }
+  // What a remote bridge last reported of its bus (advisory; kActive when it never did).
+  [[nodiscard]] BusState remote_state() const noexcept { return remote_state_.load(std::memory_order_relaxed); }
   [[nodiscard]] const CanPortCounters& counters() const noexcept { return counters_; }
 
   // Applies an error frame to the bus state (shared by every backend).
   void note_error_frame(const CanFrame& f) noexcept;
+  // An error frame a remote bridge forwarded: counted, kept as remote_state(); state() untouched.
+  void note_remote_error_frame(const CanFrame& f) noexcept;
   // A data frame got through: a bus that was off is evidently back.
   void note_traffic() noexcept;
 
  protected:
   CanPortCounters counters_;
   std::atomic<BusState> state_{BusState::kActive};
+  std::atomic<BusState> remote_state_{BusState::kActive};
 };
 
 // Software acceptance filter (the backends without kernel filtering use it).

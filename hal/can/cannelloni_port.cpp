@@ -277,9 +277,11 @@ size_t CannelloniPort::receive(std::span<RxFrame> out) noexcept {
     pending_n_ = 0;
     pending_at_ = 0;
     for (size_t k = 0; k < d.frames; ++k) {
-      const CanFrame& f = buf_->decoded[k];
+      CanFrame& f = buf_->decoded[k];
       if (f.error()) {
-        note_error_frame(f);
+        // The peer's bus as the peer reports it: advisory (issue 15, item 11).
+        note_remote_error_frame(f);
+        f.flags = static_cast<uint8_t>(f.flags | kCanBridged);
         if (!error_frames_) continue;
       } else {
         if (!accept(filters_, f)) {

@@ -74,7 +74,7 @@ uint16_t free_udp_port() {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  (void)bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
   socklen_t len = sizeof a;
   getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
   close(s);
@@ -255,6 +255,57 @@ TEST(Cannelloni, RefusesWrongVersionAndTruncatedFrames) {
   CHECK_FALSE(cannelloni_decode({out.data(), n - 1}, back).ok);
   out[0] = 1;
   CHECK_FALSE(cannelloni_decode({out.data(), n}, back).ok);
+}
+
+// Issue 15 item 11: a cannelloni peer's error frames describe its bus, unauthenticated.
+// An injected bus-off must not put Keel's port in bus-off (which pauses its sending): it is
+// counted, kept as the advisory remote state and handed on flagged kCanBridged.
+TEST(Cannelloni, ErrorFramesFromThePeerAreAdvisoryAndNeverDriveTheBusState) {
+  CanPortConfig cfg;
+  std::string err;
+  const uint16_t pa = free_udp_port();
+  const uint16_t pb = free_udp_port();
+  CannelloniPort peer("127.0.0.1", pb, pa);
+  CannelloniPort keel("127.0.0.1", pa, pb);
+  CHECK_TRUE_TEXT(peer.open(cfg, err), err.c_str());
+  CHECK_TRUE_TEXT(keel.open(cfg, err), err.c_str());
+  const CanFrame forged[] = {error_frame(kCanErrController, kCanCtrlTxPassive), error_frame(kCanErrBusOff),
+                             error_frame(kCanErrBusOff)};
+  CHECK_EQUAL(3u, peer.send(forged));
+  std::array<RxFrame, 8> rx{};
+  size_t got = 0;
+  bool flagged = true;
+  CHECK(eventually([&] {
+    const size_t n = keel.receive(rx);
+    for (size_t i = 0; i < n; ++i) flagged = flagged && rx[i].frame.error() && rx[i].frame.bridged();
+    got += n;
+    return got >= 3;
+  }));
+  CHECK_EQUAL(3u, got);
+  CHECK_TRUE(flagged);
+  CHECK(keel.state() == BusState::kActive);
+  CHECK_EQUAL(0u, keel.counters().bus_off.load());
+  CHECK_EQUAL(0u, keel.counters().rx_error_frames.load());
+  CHECK_EQUAL(3u, keel.counters().rx_remote_error_frames.load());
+  CHECK_EQUAL(1u, keel.counters().remote_bus_off.load());
+  CHECK(keel.remote_state() == BusState::kBusOff);
+  // A data frame through the bridge: the remote bus is evidently back.
+  const CanFrame data[] = {classic(0x42, {1})};
+  CHECK_EQUAL(1u, peer.send(data));
+  CHECK(eventually([&] { return keel.receive(rx) == 1; }));
+  CHECK(keel.remote_state() == BusState::kActive);
+  CHECK(keel.state() == BusState::kActive);
+  // The flag survives the kCanFrame wire layout (what the input log records) and is
+  // refused on a data frame.
+  std::array<uint8_t, kCanWireMax> w{};
+  CanFrame back;
+  CanFrame b = error_frame(kCanErrBusOff);
+  b.flags = static_cast<uint8_t>(b.flags | kCanBridged);
+  CHECK(from_wire({w.data(), to_wire(b, w)}, back) == WireError::kOk);
+  CHECK_TRUE(back.bridged());
+  CanFrame d = classic(0x42, {1});
+  d.flags = kCanBridged;
+  CHECK(from_wire({w.data(), to_wire(d, w)}, back) == WireError::kMalformed);
 }
 
 TEST(Cannelloni, BurstArrivesCompleteInOrderWithTimestamps) {

@@ -321,6 +321,31 @@ TEST(CanConsoles, ErrorFramesDriveTheBusStateShownInTheMasterState) {
   UNSIGNED_LONGS_EQUAL(0, rig.kernel->rejections().total());
 }
 
+// Issue 15 item 11: a bus-off a cannelloni peer reports (flagged kCanBridged by the port) is
+// the remote bus's, unauthenticated: counted and shown as the advisory remote_bus_state with
+// its reason, never as Keel's bus_state or a bus-off event.
+TEST(CanConsoles, ABridgedBusOffIsAdvisoryAndNeverRaisesTheBusOffAlarm) {
+  Rig rig({1});
+  hal::CanFrame off;
+  off.id = hal::kCanErrBusOff;
+  off.flags = hal::kCanError | hal::kCanBridged;
+  off.len = 8;
+  for (uint64_t t = 2; t < 6; ++t) rig.add(t, off);
+  rig.start();
+  rig.run(8);
+  CHECK(rig.can->bus_state() == hal::BusState::kActive);
+  UNSIGNED_LONGS_EQUAL(0, rig.can->bus_off_events());
+  UNSIGNED_LONGS_EQUAL(0, rig.can->error_frames());
+  UNSIGNED_LONGS_EQUAL(4, rig.can->remote_error_frames());
+  UNSIGNED_LONGS_EQUAL(1, rig.can->remote_bus_off_reports());
+  CHECK(rig.can->remote_bus_state() == hal::BusState::kBusOff);
+  CHECK(rig.can->remote_bus_reason() == RemoteBusReason::kBusOff);
+  DOUBLES_EQUAL(0.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::bus_state), 0);
+  DOUBLES_EQUAL(3.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::remote_bus_state), 0);
+  DOUBLES_EQUAL(1.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::remote_bus_reason), 0);
+  UNSIGNED_LONGS_EQUAL(0, rig.kernel->rejections().total());
+}
+
 TEST(CanConsoles, MasterStateGoesOutEveryPeriodAndOnChange) {
   Rig rig({1});
   rig.claim(1, 1, 0);

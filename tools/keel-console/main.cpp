@@ -398,6 +398,13 @@ void draw(App& a, int64_t t) {
            holder_text(m.holder[0], a.emu->station()).c_str(), holder_text(m.holder[1], a.emu->station()).c_str(),
            holder_text(m.holder[2], a.emu->station()).c_str(), bus[m.bus_state & 3], m.refused_total,
            alarms.empty() ? " none" : alarms.c_str());
+  // A remote bridge's report of its bus (cannelloni error frames) is unauthenticated: shown,
+  // as advisory, beside Keel's own bus state, never as an alarm.
+  if (m.remote_bus_state != 0 || m.remote_bus_reason != 0) {
+    const char* reason[] = {"none", "bus-off", "controller", "restarted", "no ack", "bus error", "other", "?"};
+    mvprintw(2, 0, "remote bus state (advisory, reported by the CAN bridge, unverified): %s, last error: %s",
+             bus[m.remote_bus_state & 3], reason[m.remote_bus_reason & 7]);
+  }
   const int cols = COLS;
   const int n = static_cast<int>(a.roles.size());
   const int w = n > 0 ? std::max(50, std::min(60, cols / n)) : 50;
