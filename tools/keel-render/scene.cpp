@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include "tools/keel-render/gl.hpp"
 #include "tools/keel-render/image.hpp"
@@ -105,6 +104,45 @@ void main() {
   p.y -= dot(d, d) / (2.0 * kEarthR);  // the earth's curvature: the horizon dips
   v_pos = p;
   v_n = a_normal;
+  gl_Position = u_vp * vec4(p, 1.0);
+}
+)GLSL";
+
+// The wave carpets: the wave model evaluated here, per vertex, from the same component list
+// as dynamics::WaveField (amplitude, wavenumber vector, phase): the CPU passes each
+// component's phase at the carpet's centre and this frame's time, reduced in double
+// (Renderer::Impl::wave_uniforms), so the shader's sums are over small local arguments and
+// float is precise to far below a pixel. Heights need not be bit-identical to the kernel's
+// (keel-render --probe is); they are the same sum, every component at every vertex (the
+// geometric rings are the level of detail). It was computed on the CPU in double with the
+// kernel's own sin/cos, 8 321 vertices x 64 components every frame: 42 % of the frame's CPU.
+const char* const kCarpetVs = R"GLSL(
+layout(location = 0) in vec3 a_pos;   // x east, z south, metres from the carpet's centre
+layout(location = 1) in vec3 a_attr;  // x: fade to flat (1 inside, 0 at the edge)
+uniform mat4 u_vp;
+uniform vec3 u_center;                // the carpet's centre (GL, relative to the own ship)
+uniform vec4 u_wave[64];              // k east, -k north (rad/m), amplitude (m), phase at the centre now
+uniform int u_nwave;
+out vec3 v_pos;
+out vec3 v_n;
+void main() {
+  vec2 q = a_pos.xz;
+  float fade = a_attr.x;
+  float h = 0.0;
+  vec2 g = vec2(0.0);
+  if (fade > 0.0) {
+    for (int i = 0; i < u_nwave; ++i) {
+      vec4 c = u_wave[i];
+      float ph = c.x * q.x + c.y * q.y + c.w;
+      h += c.z * cos(ph);
+      g -= (c.z * sin(ph)) * c.xy;
+    }
+  }
+  vec3 p = u_center + vec3(q.x, fade * h, q.y);
+  vec2 d = p.xz - u_eye.xz;
+  p.y -= dot(d, d) / (2.0 * kEarthR);  // the earth's curvature, as the far ocean's
+  v_pos = p;
+  v_n = vec3(-fade * g.x, 1.0, -fade * g.y);
   gl_Position = u_vp * vec4(p, 1.0);
 }
 )GLSL";
@@ -412,11 +450,13 @@ struct Vertex2d {
 struct Renderer::Impl {
   RenderOptions opt;
   const dynamics::WaveField* waves = nullptr;
-  GLuint sea_prog = 0, sky_prog = 0, obj_prog = 0, ui_prog = 0;
+  GLuint sea_prog = 0, carpet_prog = 0, sky_prog = 0, obj_prog = 0, ui_prog = 0;
   Mesh carpet, far, bottom, sub, ship, torpedo, missile, ccarpet;
   GLuint ui_vao = 0, ui_vbo = 0;
-  MeshData carpet_data, ccarpet_data;
-  std::vector<double> ring_r, cring_r;
+  static constexpr size_t kMaxShaderWaves = 64;  // kCarpetVs: u_wave[64]
+  static_assert(dynamics::kWaveComponents <= kMaxShaderWaves, "kCarpetVs holds every wave component");
+  std::array<float, 4 * kMaxShaderWaves> wave_u{};
+  GLint u_wave = -1, u_nwave = -1, u_center = -1;
   size_t carpet_tris = 0, far_tris = 0, bottom_tris = 0, ccarpet_tris = 0;
   std::vector<Vertex2d> ui;
   Vec3f sun = Vec3f(0.35f, 0.55f, -0.75f).normalized();
@@ -430,14 +470,30 @@ struct Renderer::Impl {
   }
 
   // A polar grid: a centre vertex and nr rings of ns vertices, radii growing geometrically
-  // from r0 to R (fine near the centre, coarse at the edge).
-  static void build_polar(int nr, int ns, double r0, double R, std::vector<double>& radii, MeshData& m) {
-    radii.clear();
+  // from r0 to R (fine near the centre, coarse at the edge: the level of detail). Static:
+  // each vertex carries its position about the centre and its fade to flat (waves fade out
+  // from taper * R to R, where the far ocean takes over); the heights are the carpet vertex
+  // shader's (kCarpetVs).
+  static void build_polar(int nr, int ns, double r0, double R, double taper, MeshData& m) {
+    std::vector<double> radii;
     for (int i = 0; i < nr; ++i) radii.push_back(r0 * std::pow(R / r0, static_cast<double>(i) / (nr - 1)));
+    const double r_taper = taper * R;
+    auto attr = [&](double r) {
+      double fade = 1.0;
+      if (r > r_taper) {
+        const double u = std::min(1.0, (r - r_taper) / (R - r_taper));
+        fade = 1.0 - u * u * (3.0 - 2.0 * u);
+      }
+      return Vec3f(static_cast<float>(fade), 0.0f, 0.0f);
+    };
     m = MeshData{};
-    m.vert({0, 0, 0}, {0, 1, 0});  // centre
+    m.vert({0, 0, 0}, attr(0.0));  // centre
     for (int i = 0; i < nr; ++i) {
-      for (int j = 0; j < ns; ++j) m.vert({0, 0, 0}, {0, 1, 0});
+      const double r = radii[static_cast<size_t>(i)];
+      for (int j = 0; j < ns; ++j) {
+        const double a = 2.0 * kPi * j / ns;
+        m.vert({static_cast<float>(r * std::sin(a)), 0.0f, static_cast<float>(-r * std::cos(a))}, attr(r));
+      }
     }
     for (int j = 0; j < ns; ++j) {
       const auto a = static_cast<uint32_t>(1 + j), b = static_cast<uint32_t>(1 + (j + 1) % ns);
@@ -455,13 +511,14 @@ struct Renderer::Impl {
   void build_carpet() {
     const int ns = opt.carpet_segments;
     const double R = opt.carpet_radius_m;
-    build_polar(opt.carpet_rings, ns, 1.5, R, ring_r, carpet_data);
-    carpet_tris = carpet_data.i.size() / 3;
-    carpet.upload(carpet_data, GL_DYNAMIC_DRAW);
-    build_polar(opt.contact_carpet_rings, opt.contact_carpet_segments, 2.0, opt.contact_carpet_radius_m, cring_r,
-                ccarpet_data);
-    ccarpet_tris = ccarpet_data.i.size() / 3;
-    ccarpet.upload(ccarpet_data, GL_DYNAMIC_DRAW);
+    MeshData c;
+    build_polar(opt.carpet_rings, ns, 1.5, R, opt.carpet_taper, c);
+    carpet_tris = c.i.size() / 3;
+    carpet.upload(c);
+    build_polar(opt.contact_carpet_rings, opt.contact_carpet_segments, 2.0, opt.contact_carpet_radius_m,
+                opt.carpet_taper, c);
+    ccarpet_tris = c.i.size() / 3;
+    ccarpet.upload(c);
     // The far ocean: flat rings from the carpet's edge (the same segments: no gap, no
     // T-junction) to 80 km, every vertex at the mean sea level.
     MeshData f;
@@ -473,72 +530,38 @@ struct Renderer::Impl {
         f.vert({static_cast<float>(r * std::sin(a)), 0.0f, static_cast<float>(-r * std::cos(a))}, {0, 1, 0});
       }
     }
-    // Outer rings first: drawn in this order without depth, a nearer ring hides a farther
-    // one (past the horizon the earth's curvature puts the far rings behind the near sea).
-    for (int i = fr - 2; i >= 0; --i) {
+    // Inner rings first: drawn in this order without depth, each pixel is claimed by the
+    // first (nearest) ring that covers it and never shaded again (stencil bit 4): past the
+    // horizon the earth's curvature folds the far rings behind the near sea, which is the
+    // one seen.
+    for (int i = 0; i + 1 < fr; ++i) {
       for (int j = 0; j < ns; ++j) {
         const auto a = static_cast<uint32_t>(i * ns + j), b = static_cast<uint32_t>(i * ns + (j + 1) % ns);
-        const auto c = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
-        f.i.insert(f.i.end(), {a, b, d, a, d, c});
+        const auto c2 = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
+        f.i.insert(f.i.end(), {a, b, d, a, d, c2});
       }
     }
     far_tris = f.i.size() / 3;
     far.upload(f);
   }
 
-  // Heights and normals of the carpet around (n0, e0) at time t: dynamics::WaveField::sample,
-  // the kernel's own function; the waves fade to flat over the outer rings.
-  void update_carpet(double n0, double e0, double t_s) {
-    update_polar(carpet, carpet_data, ring_r, opt.carpet_segments, opt.carpet_radius_m, opt.carpet_taper, 0.0, 0.0,
-                 n0, e0, t_s);
-  }
-  // The same for any polar carpet centred (cn, ce) metres from the own ship at (n0, e0):
-  // vertices are relative to the own ship, like the own carpet's, so one view matrix draws both.
-  void update_polar(const Mesh& mesh, MeshData& data, const std::vector<double>& radii, int ns, double R,
-                    double taper, double cn, double ce, double n0, double e0, double t_s) {
-    const int nr = static_cast<int>(radii.size());
-    const double r_taper = taper * R;
-    auto put = [&](size_t k, double dn, double de) {
-      const double r = std::sqrt(dn * dn + de * de);
-      double h = 0, sn = 0, se = 0;
-      if (waves != nullptr && !waves->calm()) {
-        double fade = 1.0;
-        if (r > r_taper) {
-          const double u = std::min(1.0, (r - r_taper) / (R - r_taper));
-          fade = 1.0 - u * u * (3.0 - 2.0 * u);
-        }
-        if (fade > 0.0) {
-          const dynamics::WaveSample s = waves->sample(n0 + cn + dn, e0 + ce + de, t_s);
-          h = fade * s.height_m;
-          sn = fade * s.slope_n;
-          se = fade * s.slope_e;
-        }
-      }
-      float* v = &data.v[k * 6];
-      v[0] = static_cast<float>(ce + de);
-      v[1] = static_cast<float>(h);
-      v[2] = static_cast<float>(-(cn + dn));
-      const Vec3f nrm = Vec3f(static_cast<float>(-se), 1.0f, static_cast<float>(sn)).normalized();
-      v[3] = nrm.x(), v[4] = nrm.y(), v[5] = nrm.z();
-    };
-    put(0, 0, 0);
-    auto rings = [&](int i0, int i1) {
-      for (int i = i0; i < i1; ++i) {
-        for (int j = 0; j < ns; ++j) {
-          const double a = 2.0 * kPi * j / ns;
-          put(static_cast<size_t>(1 + i * ns + j), radii[static_cast<size_t>(i)] * std::cos(a),
-              radii[static_cast<size_t>(i)] * std::sin(a));
-        }
-      }
-    };
-    // The rings split over the cores (llvmpipe's threads wait for the vertices anyway).
-    const int nt = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
-    std::vector<std::thread> pool;
-    for (int k = 1; k < nt; ++k) pool.emplace_back(rings, nr * k / nt, nr * (k + 1) / nt);
-    rings(0, nr / nt);
-    for (auto& th : pool) th.join();
-    glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(data.v.size() * sizeof(float)), data.v.data());
+  // The carpet shader's component list for a carpet centred (cn, ce) metres from the own
+  // ship at (n0, e0) at time t: each component's phase at the centre, reduced in double.
+  void wave_uniforms(double cn, double ce, double n0, double e0, double t_s) {
+    const size_t n = waves != nullptr ? std::min<size_t>(waves->size(), kMaxShaderWaves) : 0;
+    const double north = n0 + cn, east = e0 + ce;
+    for (size_t i = 0; i < n; ++i) {
+      const dynamics::WaveComponent& c = waves->component(i);
+      const double ph = std::remainder(c.k_n * north + c.k_e * east - c.omega_rps * t_s + c.phase_rad, 2.0 * kPi);
+      float* u = &wave_u[4 * i];
+      u[0] = static_cast<float>(c.k_e);
+      u[1] = static_cast<float>(-c.k_n);
+      u[2] = static_cast<float>(c.amplitude_m);
+      u[3] = static_cast<float>(ph);
+    }
+    glUniform4fv(u_wave, static_cast<GLsizei>(std::max<size_t>(n, 1)), wave_u.data());
+    glUniform1i(u_nwave, static_cast<GLint>(n));
+    glUniform3f(u_center, static_cast<float>(ce), 0.0f, static_cast<float>(-cn));
   }
 
   void line(float x0, float y0, float x1, float y1, float w, const std::array<float, 4>& c) {
@@ -614,6 +637,10 @@ bool Renderer::init(const RenderOptions& opt, const dynamics::WaveField& waves, 
   m.waves = &waves;
   const std::string common = kCommon;
   if ((m.sea_prog = program(common + kSeaVs, common + kSeaFs, error)) == 0) return false;
+  if ((m.carpet_prog = program(common + kCarpetVs, common + kSeaFs, error)) == 0) return false;
+  m.u_wave = glGetUniformLocation(m.carpet_prog, "u_wave");
+  m.u_nwave = glGetUniformLocation(m.carpet_prog, "u_nwave");
+  m.u_center = glGetUniformLocation(m.carpet_prog, "u_center");
   if ((m.sky_prog = program(common + kSkyVs, common + kSkyFs, error)) == 0) return false;
   if ((m.obj_prog = program(common + kObjVs, common + kObjFs, error)) == 0) return false;
   if ((m.ui_prog = program(k2dVs, k2dFs, error)) == 0) return false;
@@ -726,24 +753,26 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     st.triangles += ui.size() / 3;
     flush_ui(w, h);
   }
-  uniforms(sea_prog, eye, under, eye_depth);
-  {
+  // The sea's shading parameters, the same in both sea programs (carpets and far ocean).
+  auto sea_params = [&](GLuint p) {
+    uniforms(p, eye, under, eye_depth);
     const double state = waves != nullptr ? waves->config().state : 0;
     const double down = waves != nullptr ? (waves->config().wind_from_deg + 180.0) * kDeg : 0.0;
-    glUniform2f(glGetUniformLocation(sea_prog, "u_offset"), static_cast<float>(e0), static_cast<float>(-n0));
-    glUniform1f(glGetUniformLocation(sea_prog, "u_time"), static_cast<float>(std::fmod(in.t_s, 3600.0)));
-    glUniform1f(glGetUniformLocation(sea_prog, "u_detail"), static_cast<float>(state > 0 ? 0.03 + 0.012 * state : 0.0));
-    glUniform2f(glGetUniformLocation(sea_prog, "u_downwind"), static_cast<float>(std::sin(down)),
+    glUniform2f(glGetUniformLocation(p, "u_offset"), static_cast<float>(e0), static_cast<float>(-n0));
+    glUniform1f(glGetUniformLocation(p, "u_time"), static_cast<float>(std::fmod(in.t_s, 3600.0)));
+    glUniform1f(glGetUniformLocation(p, "u_detail"), static_cast<float>(state > 0 ? 0.03 + 0.012 * state : 0.0));
+    glUniform2f(glGetUniformLocation(p, "u_downwind"), static_cast<float>(std::sin(down)),
                 static_cast<float>(-std::cos(down)));
-    glUniform1f(glGetUniformLocation(sea_prog, "u_hs"), static_cast<float>(waves != nullptr ? waves->hs_m() : 0.0));
-  }
+    glUniform1f(glGetUniformLocation(p, "u_hs"), static_cast<float>(waves != nullptr ? waves->hs_m() : 0.0));
+  };
+  sea_params(carpet_prog);
   // Near pass: the carpet and the objects, with depth.
   glStencilFunc(GL_EQUAL, 1, 0x02);  // passes where bit 2 is clear; writes 1
   glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
   glEnable(GL_DEPTH_TEST);
   const Mat4 vp = proj * view;
-  update_carpet(n0, e0, in.t_s);
-  glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp.data());
+  glUniformMatrix4fv(glGetUniformLocation(carpet_prog, "u_vp"), 1, GL_FALSE, vp.data());
+  wave_uniforms(0.0, 0.0, n0, e0, in.t_s);
   carpet.draw();
   st.triangles += carpet_tris;
   // Carpets under the surfaced contacts wholly beyond the own carpet (nearer ones already
@@ -757,8 +786,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
       if (!surfaced(c) || d - opt.contact_carpet_radius_m < opt.carpet_radius_m ||
           d > opt.contact_carpet_max_range_m)
         continue;
-      update_polar(ccarpet, ccarpet_data, cring_r, opt.contact_carpet_segments, opt.contact_carpet_radius_m,
-                   opt.carpet_taper, cn, ce, n0, e0, in.t_s);
+      wave_uniforms(cn, ce, n0, e0, in.t_s);
       ccarpet.draw();
       st.triangles += ccarpet_tris;
       ++st.contact_carpets;
@@ -793,14 +821,17 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     draw_obj(mesh_of(c.type), model_of(p, n0, e0), colour_of(c.type), false);
   }
 
-  // Far ocean where the near pass drew nothing, rings back to front without depth.
+  // Far ocean where the near pass drew nothing, rings front to back without depth: the
+  // first ring to reach a pixel sets stencil bit 4 and no later ring shades it again.
   glDisable(GL_DEPTH_TEST);
-  glStencilFunc(GL_EQUAL, 4, 0x03);
-  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-  uniforms(sea_prog, eye, under, eye_depth);
+  glStencilFunc(GL_EQUAL, 0, 0x07);
+  glStencilMask(0x04);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+  sea_params(sea_prog);
   const Mat4 vp_far = proj_far * view;
   glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp_far.data());
   far.draw();
+  glStencilMask(0xFF);
   st.triangles += far_tris;
   // The sky where nothing else is (above water; below, the fog colour it was cleared to).
   if (!under) {
