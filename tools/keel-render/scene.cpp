@@ -80,12 +80,14 @@ uniform vec3 u_sun;
 const float kEarthR = 6371000.0;
 const float kWaterVis = 40.0;
 const float kAirVis = 22000.0;
-vec3 sky(vec3 d) {
+// ls: log2 of the cosine between d and the sun (the sun's terms are powers of it: one log2).
+vec3 sky_l(vec3 d, float ls) {
   float el = clamp(d.y, 0.0, 1.0);
   vec3 c = mix(vec3(0.72, 0.80, 0.88), vec3(0.20, 0.40, 0.78), pow(el, 0.45));
-  float s = max(dot(d, u_sun), 0.0);
-  return c + vec3(1.0, 0.9, 0.7) * (pow(s, 800.0) * 4.0 + pow(s, 12.0) * 0.12);
+  return c + vec3(1.0, 0.9, 0.7) * (exp2(800.0 * ls) * 4.0 + exp2(12.0 * ls) * 0.12);
 }
+float log2_sun(vec3 d) { return log2(max(dot(d, u_sun), 1e-30)); }
+vec3 sky(vec3 d) { return sky_l(d, log2_sun(d)); }
 vec3 haze() { return vec3(0.68, 0.76, 0.84); }
 vec3 water_fog(float depth) { return vec3(0.05, 0.28, 0.36) * exp(-max(depth, 0.0) / 45.0); }
 vec3 fog_air(vec3 c, float dist) { return mix(haze(), c, exp(-dist / kAirVis)); }
@@ -152,30 +154,25 @@ void main() {
 const char* const kSeaFs = R"GLSL(
 in vec3 v_pos;
 in vec3 v_n;
-uniform vec2 u_offset;   // world (east, -north) of the GL origin
-uniform float u_time;
 uniform float u_detail;  // slope of the short-wave detail (0: calm)
-uniform vec2 u_downwind; // direction the waves travel (x east, z south)
+uniform vec4 u_det[4];   // short waves: k (x, z), phase at the GL origin now, wavelength (m)
 uniform float u_hs;
 out vec4 o_color;
 float g_rough = 0.0;
 // Short wind waves below the wave model's shortest component, for the eye only: normals,
 // never heights; the same function of world position on the carpet and the far ocean.
+// Each wave's wavenumber vector and its phase at the GL origin (the own ship) at this
+// frame's time come from the CPU (draw_3d, in double); they fade out between 40 and 200
+// wavelengths away.
 vec3 detail_normal(vec3 p, float dist) {
-  vec2 w = p.xz + u_offset;
+  vec2 w = p.xz;
   vec2 g = vec2(0.0);
-  float lambda = 13.0;
   float a = 0.0;
   for (int i = 0; i < 4; ++i) {
-    float th = (float(i) - 1.5) * 0.55;
-    vec2 d = vec2(u_downwind.x * cos(th) - u_downwind.y * sin(th), u_downwind.x * sin(th) + u_downwind.y * cos(th));
-    float k = 6.2831853 / lambda;
-    float omega = sqrt(9.81 * k);
-    float fade = 1.0 - smoothstep(lambda * 40.0, lambda * 200.0, dist);
-    float s = cos(k * dot(d, w) - omega * u_time + float(i) * 1.7);
-    g += d * (s * fade * u_detail);
+    vec4 c = u_det[i];
+    float fade = 1.0 - smoothstep(c.w * 40.0, c.w * 200.0, dist);
+    g += c.xy * (cos(dot(c.xy, w) + c.z) * fade * u_detail * c.w * 0.15915494);  // direction = k / |k|, 1 / |k| = lambda / 2 pi
     a += fade;
-    lambda *= 0.55;
   }
   g_rough = u_detail > 0.0 ? 1.0 - a / 4.0 : 0.0;  // detail averaged out with distance
   return normalize(vec3(-g.x, 1.0, -g.y));
@@ -184,13 +181,15 @@ vec3 water_above(vec3 p, vec3 n) {
   vec3 v = normalize(u_eye - p);
   float cosi = clamp(dot(n, v), 0.0, 1.0);
   // Fresnel; facets too small to draw still scatter: the far sea reflects less than a mirror.
-  float f = min(0.02 + 0.98 * pow(1.0 - cosi, 5.0), 0.65 - 0.2 * g_rough);
+  float m = 1.0 - cosi, m2 = m * m;
+  float f = min(0.02 + 0.98 * (m2 * m2 * m), 0.65 - 0.2 * g_rough);
   vec3 r = reflect(-v, n);
   r.y = abs(r.y);
   vec3 body = vec3(0.02, 0.10, 0.14) * (0.55 + 0.45 * max(u_sun.y, 0.0));
   body += vec3(0.0, 0.07, 0.06) * clamp(p.y / max(u_hs, 0.1), 0.0, 1.0);  // light through the crests
-  float glitter = pow(max(dot(r, u_sun), 0.0), 300.0) * 1.5;
-  return mix(body, sky(r) * 0.85, f) + vec3(glitter);
+  float ls = log2_sun(r);
+  float glitter = exp2(300.0 * ls) * 1.5;
+  return mix(body, sky_l(r, ls) * 0.85, f) + vec3(glitter);
 }
 vec3 water_below(vec3 p, vec3 n) {
   vec3 d = normalize(p - u_eye);
@@ -399,6 +398,17 @@ struct Mesh {
   }
 };
 
+// A polar grid in GL: its mesh, and the index ranges draw_polar picks from.
+struct Polar {
+  Mesh mesh;
+  int ns = 0;
+  size_t always = 0;     // indices always drawn (centre fan and the innermost rings)
+  size_t per_wedge = 0;  // then indices per wedge, ns wedges
+  double r_in = 0, r_out = 0;  // the wedges' radii
+  std::vector<double> ring_in;  // inner radius of each wedge's quads, inner to outer
+  size_t triangles = 0;
+};
+
 double hull_shape(double t) {  // bow ellipse, parallel midbody, tapered stern
   if (t > 0.7) return std::sqrt(std::max(0.0, 1.0 - std::pow((t - 0.7) / 0.3, 2.0)));
   if (t < -0.5) return std::pow(std::max(0.0, 1.0 - std::pow((t + 0.5) / 0.5, 2.0)), 0.8);
@@ -451,13 +461,14 @@ struct Renderer::Impl {
   RenderOptions opt;
   const dynamics::WaveField* waves = nullptr;
   GLuint sea_prog = 0, carpet_prog = 0, sky_prog = 0, obj_prog = 0, ui_prog = 0;
-  Mesh carpet, far, bottom, sub, ship, torpedo, missile, ccarpet;
+  Polar carpet, far, ccarpet;
+  Mesh bottom, sub, ship, torpedo, missile;
   GLuint ui_vao = 0, ui_vbo = 0;
   static constexpr size_t kMaxShaderWaves = 64;  // kCarpetVs: u_wave[64]
   static_assert(dynamics::kWaveComponents <= kMaxShaderWaves, "kCarpetVs holds every wave component");
   std::array<float, 4 * kMaxShaderWaves> wave_u{};
   GLint u_wave = -1, u_nwave = -1, u_center = -1;
-  size_t carpet_tris = 0, far_tris = 0, bottom_tris = 0, ccarpet_tris = 0;
+  size_t bottom_tris = 0;
   std::vector<Vertex2d> ui;
   Vec3f sun = Vec3f(0.35f, 0.55f, -0.75f).normalized();
 
@@ -473,8 +484,12 @@ struct Renderer::Impl {
   // from r0 to R (fine near the centre, coarse at the edge: the level of detail). Static:
   // each vertex carries its position about the centre and its fade to flat (waves fade out
   // from taper * R to R, where the far ocean takes over); the heights are the carpet vertex
-  // shader's (kCarpetVs).
-  static void build_polar(int nr, int ns, double r0, double R, double taper, MeshData& m) {
+  // shader's (kCarpetVs). Indices: the centre fan and the rings inside kWedgeFromM always,
+  // then the rest wedge by wedge (one segment's angle, inner rings to outer), so a frame
+  // draws only the wedges its view can see (draw_polar).
+  static constexpr double kWedgeFromM = 4.0;
+  static void build_polar(int nr, int ns, double r0, double R, double taper, Polar& pg) {
+    MeshData m;
     std::vector<double> radii;
     for (int i = 0; i < nr; ++i) radii.push_back(r0 * std::pow(R / r0, static_cast<double>(i) / (nr - 1)));
     const double r_taper = taper * R;
@@ -486,7 +501,6 @@ struct Renderer::Impl {
       }
       return Vec3f(static_cast<float>(fade), 0.0f, 0.0f);
     };
-    m = MeshData{};
     m.vert({0, 0, 0}, attr(0.0));  // centre
     for (int i = 0; i < nr; ++i) {
       const double r = radii[static_cast<size_t>(i)];
@@ -499,28 +513,37 @@ struct Renderer::Impl {
       const auto a = static_cast<uint32_t>(1 + j), b = static_cast<uint32_t>(1 + (j + 1) % ns);
       m.i.insert(m.i.end(), {0u, b, a});
     }
-    for (int i = 0; i + 1 < nr; ++i) {
-      for (int j = 0; j < ns; ++j) {
-        const auto a = static_cast<uint32_t>(1 + i * ns + j), b = static_cast<uint32_t>(1 + i * ns + (j + 1) % ns);
-        const auto c = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
-        m.i.insert(m.i.end(), {a, b, d, a, d, c});
-      }
+    int split = 0;
+    while (split + 1 < nr && radii[static_cast<size_t>(split)] < kWedgeFromM) ++split;
+    auto quad = [&](int i, int j) {
+      const auto a = static_cast<uint32_t>(1 + i * ns + j), b = static_cast<uint32_t>(1 + i * ns + (j + 1) % ns);
+      const auto c = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
+      m.i.insert(m.i.end(), {a, b, d, a, d, c});
+    };
+    for (int i = 0; i < split; ++i) {
+      for (int j = 0; j < ns; ++j) quad(i, j);
     }
+    pg.always = m.i.size();
+    for (int j = 0; j < ns; ++j) {
+      for (int i = split; i + 1 < nr; ++i) quad(i, j);
+    }
+    pg.per_wedge = static_cast<size_t>(6 * (nr - 1 - split));
+    pg.ring_in.assign(radii.begin() + split, radii.end() - 1);
+    pg.ns = ns;
+    pg.r_in = radii[static_cast<size_t>(split)];
+    pg.r_out = R;
+    pg.triangles = m.i.size() / 3;
+    pg.mesh.upload(m);
   }
 
   void build_carpet() {
     const int ns = opt.carpet_segments;
     const double R = opt.carpet_radius_m;
-    MeshData c;
-    build_polar(opt.carpet_rings, ns, 1.5, R, opt.carpet_taper, c);
-    carpet_tris = c.i.size() / 3;
-    carpet.upload(c);
+    build_polar(opt.carpet_rings, ns, 1.5, R, opt.carpet_taper, carpet);
     build_polar(opt.contact_carpet_rings, opt.contact_carpet_segments, 2.0, opt.contact_carpet_radius_m,
-                opt.carpet_taper, c);
-    ccarpet_tris = c.i.size() / 3;
-    ccarpet.upload(c);
+                opt.carpet_taper, ccarpet);
     // The far ocean: flat rings from the carpet's edge (the same segments: no gap, no
-    // T-junction) to 80 km, every vertex at the mean sea level.
+    // T-junction) to 80 km, every vertex at the mean sea level, wedge by wedge.
     MeshData f;
     const int fr = 48;
     for (int i = 0; i < fr; ++i) {
@@ -530,19 +553,94 @@ struct Renderer::Impl {
         f.vert({static_cast<float>(r * std::sin(a)), 0.0f, static_cast<float>(-r * std::cos(a))}, {0, 1, 0});
       }
     }
-    // Inner rings first: drawn in this order without depth, each pixel is claimed by the
-    // first (nearest) ring that covers it and never shaded again (stencil bit 4): past the
-    // horizon the earth's curvature folds the far rings behind the near sea, which is the
-    // one seen.
-    for (int i = 0; i + 1 < fr; ++i) {
-      for (int j = 0; j < ns; ++j) {
+    // Inner rings first in each wedge: drawn in this order without depth, each pixel is
+    // claimed by the first (nearest) ring that covers it and never shaded again (stencil
+    // bit 4): past the horizon the earth's curvature folds the far rings behind the near
+    // sea, which is the one seen.
+    for (int j = 0; j < ns; ++j) {
+      for (int i = 0; i + 1 < fr; ++i) {
         const auto a = static_cast<uint32_t>(i * ns + j), b = static_cast<uint32_t>(i * ns + (j + 1) % ns);
         const auto c2 = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
         f.i.insert(f.i.end(), {a, b, d, a, d, c2});
       }
     }
-    far_tris = f.i.size() / 3;
-    far.upload(f);
+    far.always = 0;
+    far.ring_in.clear();
+    for (int i = 0; i + 1 < fr; ++i) far.ring_in.push_back(R * std::pow(kFarRadiusM / R, static_cast<double>(i) / (fr - 1)));
+    far.per_wedge = static_cast<size_t>(6 * (fr - 1));
+    far.ns = ns;
+    far.r_in = R;
+    far.r_out = kFarRadiusM;
+    far.triangles = f.i.size() / 3;
+    far.mesh.upload(f);
+  }
+
+  // What the frame's eye sees of the ground plane: its position and the azimuths (clockwise
+  // from north) within half_az of yaw; all of them when it looks steeply up or down.
+  struct Sight {
+    double x = 0, z = 0;  // GL x east, z south
+    double yaw = 0, half_az = kPi;
+  };
+  // Draws the polar grid centred (cn, ce) m from the own ship: the always-drawn part and the
+  // wedges the eye can see (a wedge is tested by its corners and arc middles; one that
+  // spans more than half a turn seen from the eye, i.e. the eye beside it, is drawn).
+  // Returns the triangles drawn.
+  static size_t draw_polar(const Polar& pg, double cn, double ce, const Sight& sight, double max_r = 1e30) {
+    size_t drawn = pg.always / 3;
+    glBindVertexArray(pg.mesh.vao);
+    if (pg.always > 0) glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(pg.always), GL_UNSIGNED_INT, nullptr);
+    const auto wrap = [](double a) { return std::remainder(a, 2.0 * kPi); };
+    auto visible = [&](int j) {
+      if (sight.half_az >= kPi) return true;
+      const double a0 = 2.0 * kPi * j / pg.ns, a1 = 2.0 * kPi * (j + 1) / pg.ns, am = 0.5 * (a0 + a1);
+      double lo = 0, hi = 0, first = 0;
+      int k = 0;
+      for (const double r : {pg.r_in, pg.r_out}) {
+        for (const double a : {a0, am, a1}) {
+          const double e = ce + r * std::sin(a) - sight.x, n = cn + r * std::cos(a) + sight.z;
+          const double az = std::atan2(e, n);
+          if (k++ == 0) {
+            first = az;
+            continue;
+          }
+          const double d = wrap(az - first);
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+      }
+      if (hi - lo > kPi) return true;
+      // The wedge's azimuths [first + lo, first + hi] against the view's [yaw -+ half_az].
+      const double c = wrap(first + 0.5 * (lo + hi) - sight.yaw);
+      return std::fabs(c) <= sight.half_az + 0.5 * (hi - lo);
+    };
+    // Rings of each wedge up to max_r (the far ocean: a ring past the horizon is hidden by
+    // the earth, and drawn without depth it would claim pixels of a neighbouring wedge's
+    // nearer sea); whole wedges in runs of neighbours.
+    size_t quads = pg.per_wedge / 6;
+    if (max_r < pg.r_out) {
+      quads = 0;
+      while (quads < pg.per_wedge / 6 && pg.ring_in[quads] < max_r) ++quads;
+    }
+    const size_t part = 6 * quads;
+    int j = 0;
+    while (j < pg.ns) {
+      if (!visible(j)) {
+        ++j;
+        continue;
+      }
+      const int j0 = j;
+      ++j;
+      if (part == pg.per_wedge) {
+        while (j < pg.ns && visible(j)) ++j;
+      }
+      const size_t first = pg.always + static_cast<size_t>(j0) * pg.per_wedge;
+      const size_t count = part == pg.per_wedge ? static_cast<size_t>(j - j0) * pg.per_wedge : part;
+      if (count == 0) continue;
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(first * sizeof(uint32_t)));
+      drawn += count / 3;
+    }
+    return drawn;
   }
 
   // The carpet shader's component list for a carpet centred (cn, ce) metres from the own
@@ -753,16 +851,31 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     st.triangles += ui.size() / 3;
     flush_ui(w, h);
   }
+  // The short waves of the fragment shader's normals: 13 m and three shorter, spread about
+  // the mean direction of travel, deep-water dispersion; phases at the GL origin (the own
+  // ship's world position, GL x east, z south) and this frame's time, reduced in double.
+  std::array<float, 16> det{};
+  {
+    const double down = waves != nullptr ? (waves->config().wind_from_deg + 180.0) * kDeg : 0.0;
+    const double dx = std::sin(down), dz = -std::cos(down);
+    double lambda = 13.0;
+    for (int i = 0; i < 4; ++i) {
+      const double th = (i - 1.5) * 0.55, k = 2.0 * kPi / lambda, omega = std::sqrt(9.81 * k);
+      const double ux = dx * std::cos(th) - dz * std::sin(th), uz = dx * std::sin(th) + dz * std::cos(th);
+      const auto u = static_cast<size_t>(4 * i);
+      det[u] = static_cast<float>(k * ux);
+      det[u + 1] = static_cast<float>(k * uz);
+      det[u + 2] = static_cast<float>(std::remainder(k * (ux * e0 - uz * n0) - omega * in.t_s + i * 1.7, 2.0 * kPi));
+      det[u + 3] = static_cast<float>(lambda);
+      lambda *= 0.55;
+    }
+  }
   // The sea's shading parameters, the same in both sea programs (carpets and far ocean).
   auto sea_params = [&](GLuint p) {
     uniforms(p, eye, under, eye_depth);
     const double state = waves != nullptr ? waves->config().state : 0;
-    const double down = waves != nullptr ? (waves->config().wind_from_deg + 180.0) * kDeg : 0.0;
-    glUniform2f(glGetUniformLocation(p, "u_offset"), static_cast<float>(e0), static_cast<float>(-n0));
-    glUniform1f(glGetUniformLocation(p, "u_time"), static_cast<float>(std::fmod(in.t_s, 3600.0)));
     glUniform1f(glGetUniformLocation(p, "u_detail"), static_cast<float>(state > 0 ? 0.03 + 0.012 * state : 0.0));
-    glUniform2f(glGetUniformLocation(p, "u_downwind"), static_cast<float>(std::sin(down)),
-                static_cast<float>(-std::cos(down)));
+    glUniform4fv(glGetUniformLocation(p, "u_det"), 4, det.data());
     glUniform1f(glGetUniformLocation(p, "u_hs"), static_cast<float>(waves != nullptr ? waves->hs_m() : 0.0));
   };
   sea_params(carpet_prog);
@@ -771,10 +884,21 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
   glEnable(GL_DEPTH_TEST);
   const Mat4 vp = proj * view;
+  // What the view can see of the sea plane, in azimuth: a ray at screen tangents (u, v)
+  // has the horizontal direction (u, cos p - v sin p) about the view's heading at pitch p;
+  // the widest is at a corner. A wedge's margin is a degree beyond its own span.
+  Sight sight;
+  sight.x = eye.x();
+  sight.z = eye.z();
+  sight.yaw = yaw;
+  {
+    const double tv = std::tan(fovy / 2), tu = tv * aspect;
+    const double den = std::cos(pitch) - tv * std::fabs(std::sin(pitch));
+    sight.half_az = den > 0.05 ? std::atan(tu / den) + kDeg : kPi;
+  }
   glUniformMatrix4fv(glGetUniformLocation(carpet_prog, "u_vp"), 1, GL_FALSE, vp.data());
   wave_uniforms(0.0, 0.0, n0, e0, in.t_s);
-  carpet.draw();
-  st.triangles += carpet_tris;
+  st.triangles += draw_polar(carpet, 0.0, 0.0, sight);
   // Carpets under the surfaced contacts wholly beyond the own carpet (nearer ones already
   // float on it); each fades to flat at its edge, where the far ocean takes over unseen.
   auto surfaced = [](const Contact& c) {
@@ -786,9 +910,14 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
       if (!surfaced(c) || d - opt.contact_carpet_radius_m < opt.carpet_radius_m ||
           d > opt.contact_carpet_max_range_m)
         continue;
+      // Out of the view's azimuths as a whole (the eye is outside it: d > its radius).
+      const double az = std::atan2(ce - sight.x, cn + sight.z);
+      const double dist = std::hypot(ce - sight.x, cn + sight.z);
+      if (sight.half_az < kPi && dist > opt.contact_carpet_radius_m &&
+          std::fabs(std::remainder(az - yaw, 2.0 * kPi)) > sight.half_az + std::asin(opt.contact_carpet_radius_m / dist))
+        continue;
       wave_uniforms(cn, ce, n0, e0, in.t_s);
-      ccarpet.draw();
-      st.triangles += ccarpet_tris;
+      st.triangles += draw_polar(ccarpet, cn, ce, sight);
       ++st.contact_carpets;
     }
   }
@@ -830,9 +959,11 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   sea_params(sea_prog);
   const Mat4 vp_far = proj_far * view;
   glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp_far.data());
-  far.draw();
+  // Rings out to just past the horizon's distance sqrt(2 h R) (beyond, the earth hides the
+  // sea); from under water, all of them.
+  const double horizon_r = eye_up > 0.0 ? 1.05 * std::sqrt(2.0 * eye_up * kEarthRadiusM) + 100.0 : 1e30;
+  st.triangles += draw_polar(far, 0.0, 0.0, sight, horizon_r);
   glStencilMask(0xFF);
-  st.triangles += far_tris;
   // The sky where nothing else is (above water; below, the fog colour it was cleared to).
   if (!under) {
     glStencilFunc(GL_EQUAL, 0, 0xFF);
@@ -842,7 +973,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     const Mat4 inv = (proj * rot).inverse();
     uniforms(sky_prog, eye, under, eye_depth);
     glUniformMatrix4fv(glGetUniformLocation(sky_prog, "u_inv_rot_vp"), 1, GL_FALSE, inv.data());
-    glBindVertexArray(carpet.vao);
+    glBindVertexArray(carpet.mesh.vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     st.triangles += 1;
   }
