@@ -164,16 +164,31 @@ float g_rough = 0.0;
 // Each wave's wavenumber vector and its phase at the GL origin (the own ship) at this
 // frame's time come from the CPU (draw_3d, in double); they fade out between 40 and 200
 // wavelengths away.
+// cos(x) to within 0.001 for the eye: a parabola refined once (Mesa's exact cos costs
+// llvmpipe several times more, and these four run for every sea pixel).
+float fast_cos(float x) {
+  float t = 2.0 * fract(x * 0.15915494 + 0.75) - 1.0;  // cos(x) = sin(pi t)
+  float y = 4.0 * t * (1.0 - abs(t));
+  return y + 0.225 * (y * abs(y) - y);
+}
 vec3 detail_normal(vec3 p, float dist) {
   vec2 w = p.xz;
   vec2 g = vec2(0.0);
   float a = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    vec4 c = u_det[i];
-    float fade = 1.0 - smoothstep(c.w * 40.0, c.w * 200.0, dist);
-    g += c.xy * (cos(dot(c.xy, w) + c.z) * fade * u_detail * c.w * 0.15915494);  // direction = k / |k|, 1 / |k| = lambda / 2 pi
-    a += fade;
+  if (dist > u_det[0].w * 200.0) {  // past the longest one's fade: all averaged out
+    g_rough = u_detail > 0.0 ? 1.0 : 0.0;
+    return vec3(0.0, 1.0, 0.0);
   }
+  // Written out (constant indices: no per-pixel gather from the uniform array).
+  vec4 f4 = vec4(1.0) - smoothstep(vec4(u_det[0].w, u_det[1].w, u_det[2].w, u_det[3].w) * 40.0,
+                                   vec4(u_det[0].w, u_det[1].w, u_det[2].w, u_det[3].w) * 200.0, vec4(dist));
+  // direction = k / |k|, 1 / |k| = lambda / 2 pi
+  g += u_det[0].xy * (fast_cos(dot(u_det[0].xy, w) + u_det[0].z) * f4.x * u_det[0].w);
+  g += u_det[1].xy * (fast_cos(dot(u_det[1].xy, w) + u_det[1].z) * f4.y * u_det[1].w);
+  g += u_det[2].xy * (fast_cos(dot(u_det[2].xy, w) + u_det[2].z) * f4.z * u_det[2].w);
+  g += u_det[3].xy * (fast_cos(dot(u_det[3].xy, w) + u_det[3].z) * f4.w * u_det[3].w);
+  g *= u_detail * 0.15915494;
+  a = f4.x + f4.y + f4.z + f4.w;
   g_rough = u_detail > 0.0 ? 1.0 - a / 4.0 : 0.0;  // detail averaged out with distance
   return normalize(vec3(-g.x, 1.0, -g.y));
 }
@@ -389,7 +404,7 @@ struct Mesh {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));  // NOLINT(performance-no-int-to-ptr): GL's buffer offset
     count = static_cast<GLsizei>(d.i.size());
   }
   void draw() const {
@@ -464,6 +479,7 @@ struct Renderer::Impl {
   Polar carpet, far, ccarpet;
   Mesh bottom, sub, ship, torpedo, missile;
   GLuint ui_vao = 0, ui_vbo = 0;
+  GLsizeiptr ui_capacity = 0;
   static constexpr size_t kMaxShaderWaves = 64;  // kCarpetVs: u_wave[64]
   static_assert(dynamics::kWaveComponents <= kMaxShaderWaves, "kCarpetVs holds every wave component");
   std::array<float, 4 * kMaxShaderWaves> wave_u{};
@@ -491,6 +507,7 @@ struct Renderer::Impl {
   static void build_polar(int nr, int ns, double r0, double R, double taper, Polar& pg) {
     MeshData m;
     std::vector<double> radii;
+    radii.reserve(static_cast<size_t>(nr));
     for (int i = 0; i < nr; ++i) radii.push_back(r0 * std::pow(R / r0, static_cast<double>(i) / (nr - 1)));
     const double r_taper = taper * R;
     auto attr = [&](double r) {
@@ -527,7 +544,7 @@ struct Renderer::Impl {
     for (int j = 0; j < ns; ++j) {
       for (int i = split; i + 1 < nr; ++i) quad(i, j);
     }
-    pg.per_wedge = static_cast<size_t>(6 * (nr - 1 - split));
+    pg.per_wedge = 6 * static_cast<size_t>(nr - 1 - split);
     pg.ring_in.assign(radii.begin() + split, radii.end() - 1);
     pg.ns = ns;
     pg.r_in = radii[static_cast<size_t>(split)];
@@ -567,7 +584,7 @@ struct Renderer::Impl {
     far.always = 0;
     far.ring_in.clear();
     for (int i = 0; i + 1 < fr; ++i) far.ring_in.push_back(R * std::pow(kFarRadiusM / R, static_cast<double>(i) / (fr - 1)));
-    far.per_wedge = static_cast<size_t>(6 * (fr - 1));
+    far.per_wedge = 6 * static_cast<size_t>(fr - 1);
     far.ns = ns;
     far.r_in = R;
     far.r_out = kFarRadiusM;
@@ -637,7 +654,7 @@ struct Renderer::Impl {
       const size_t count = part == pg.per_wedge ? static_cast<size_t>(j - j0) * pg.per_wedge : part;
       if (count == 0) continue;
       glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
-                     reinterpret_cast<const void*>(first * sizeof(uint32_t)));
+                     reinterpret_cast<const void*>(first * sizeof(uint32_t)));  // NOLINT(performance-no-int-to-ptr): GL's offset
       drawn += count / 3;
     }
     return drawn;
@@ -688,16 +705,26 @@ struct Renderer::Impl {
       x += 6 * px;
     }
   }
-  void flush_ui(int w, int h) {
+  // Draws the queued 2-D triangles; the vertex buffer grows when it must and is otherwise
+  // rewritten in place (no reallocation per frame). Opaque ones (the eyepiece's black
+  // surround) skip blending.
+  void flush_ui(int w, int h, bool blend = true) {
     if (ui.empty()) return;
     glDisable(GL_DEPTH_TEST);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    if (blend) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    }
     glUseProgram(ui_prog);
     glUniform2f(glGetUniformLocation(ui_prog, "u_size"), static_cast<float>(w), static_cast<float>(h));
     glBindVertexArray(ui_vao);
     glBindBuffer(GL_ARRAY_BUFFER, ui_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ui.size() * sizeof(Vertex2d)), ui.data(), GL_STREAM_DRAW);
+    const auto bytes = static_cast<GLsizeiptr>(ui.size() * sizeof(Vertex2d));
+    if (bytes > ui_capacity) {
+      ui_capacity = std::max<GLsizeiptr>(2 * bytes, 64 * 1024);
+      glBufferData(GL_ARRAY_BUFFER, ui_capacity, nullptr, GL_DYNAMIC_DRAW);
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, ui.data());
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(ui.size()));
     glDisable(GL_BLEND);
     ui.clear();
@@ -771,7 +798,7 @@ bool Renderer::init(const RenderOptions& opt, const dynamics::WaveField& waves, 
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex2d), nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(Vertex2d), reinterpret_cast<void*>(2 * sizeof(float)));
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(Vertex2d), reinterpret_cast<void*>(2 * sizeof(float)));  // NOLINT(performance-no-int-to-ptr): GL's buffer offset
   return true;
 }
 
@@ -849,7 +876,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     glStencilFunc(GL_ALWAYS, 2, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     st.triangles += ui.size() / 3;
-    flush_ui(w, h);
+    flush_ui(w, h, false);
   }
   // The short waves of the fragment shader's normals: 13 m and three shorter, spread about
   // the mean direction of travel, deep-water dispersion; phases at the GL origin (the own
@@ -862,7 +889,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     for (int i = 0; i < 4; ++i) {
       const double th = (i - 1.5) * 0.55, k = 2.0 * kPi / lambda, omega = std::sqrt(9.81 * k);
       const double ux = dx * std::cos(th) - dz * std::sin(th), uz = dx * std::sin(th) + dz * std::cos(th);
-      const auto u = static_cast<size_t>(4 * i);
+      const size_t u = 4 * static_cast<size_t>(i);
       det[u] = static_cast<float>(k * ux);
       det[u + 1] = static_cast<float>(k * uz);
       det[u + 2] = static_cast<float>(std::remainder(k * (ux * e0 - uz * n0) - omega * in.t_s + i * 1.7, 2.0 * kPi));
