@@ -280,6 +280,16 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     }
     t->kernel_->add_component(t->csv_.get());
   }
+  if (opt.mode == Mode::kBatch && !opt.tracks_path.empty()) {
+    std::string err;
+    t->tracks_ = TracksWriter::open(opt.tracks_path, t->ownship_, t->weapons_, t->contacts_.get(),
+                                    static_cast<int64_t>(std::llround(opt.csv_interval_s * 1e9)), err);
+    if (!t->tracks_) {
+      diag.error(opt.tracks_path, 0, "", err);
+      return nullptr;
+    }
+    t->kernel_->add_component(t->tracks_.get());
+  }
   // DDS emits last, after every component has written this tick's state.
   if (t->dds_) t->kernel_->add_component(t->dds_.get());
 

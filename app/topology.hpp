@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/csv_writer.hpp"
+#include "app/tracks_writer.hpp"
 #include "app/demo_crew.hpp"
 #include "app/run_config.hpp"
 #include "config/scenario.hpp"
@@ -54,6 +55,7 @@ struct RunOptions {
   const config::Scenario* scenario = nullptr;  // kBatch, kLive: timed inputs from a scenario file
   std::string csv_path;                        // kBatch: own-ship CSV output ("" = none)
   double csv_interval_s = 0;                   // 0: a row every tick
+  std::string tracks_path;                     // kBatch: weapon and contact tracks CSV ("" = none)
   const DemoSetup* demo = nullptr;             // kLive, kBatch: the demo crew on the CAN bus
 };
 
@@ -85,6 +87,7 @@ class Topology {
   net::dds::Bridge* dds() noexcept { return dds_.get(); }
   kernel::Vehicle* vehicle() noexcept { return vehicle_.get(); }
   CsvWriter* csv() noexcept { return csv_.get(); }
+  TracksWriter* tracks() noexcept { return tracks_.get(); }
   // Periscope, sonar, trackers, target motion analysis (nullptr when [sensors] enabled = false).
   kernel::sensors::SensorsComponent* sensors() noexcept { return sensors_; }
   // Tubes, torpedoes, missiles (nullptr without the vehicle's [weapons] or with [weapons] enabled = false).
@@ -130,6 +133,7 @@ class Topology {
   std::unique_ptr<kernel::crew::Arbiter> crew_;
   std::unique_ptr<kernel::Vehicle> vehicle_;  // own ship: actuate + step, fills ownship_
   std::unique_ptr<CsvWriter> csv_;            // batch --out: emits after everything else
+  std::unique_ptr<TracksWriter> tracks_;      // batch --tracks: beside the CSV, same interval
   std::vector<std::unique_ptr<kernel::Component>> components_;
   std::vector<std::unique_ptr<kernel::InputSource>> sources_;
   std::unique_ptr<hal::CanBus> can_bus_;

@@ -3,7 +3,7 @@
 # made for the run (keel keygen, in a temporary directory).
 PLOT_SCENARIOS ?= turning-circle-20deg-150rpm dive-stern-planes dive-and-surface emergency-blow-50m \
                   crew_single_operator periscope-depth surfaced-sea-state-5 \
-                  $(patsubst config/scenarios/%.toml,%,$(wildcard config/scenarios/weapon*.toml config/scenarios/torpedo*.toml))
+                  torpedo-attack harpoon-strike tomahawk-strike tma-attack tma-sonar-attack
 .PHONY: plots
 plots: deps
 	@$(MAKE) --no-print-directory $(BIN)/keel
@@ -11,10 +11,10 @@ plots: deps
 	@set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
 	  $(BIN)/keel keygen "$$tmp/keys.toml" --station 1:plot-1 --station 2:plot-2 --station 3:plot-3 >/dev/null; \
 	  for s in $(sort $(PLOT_SCENARIOS)); do \
-	    $(BIN)/keel batch --scenario config/scenarios/$$s.toml --crew-keys "$$tmp/keys.toml" --out "$$tmp/$$s.csv" --quiet >/dev/null; \
-	    tools/plot "$$tmp/$$s.csv" -o docs/plots/$$s.png --title "$$s: $$(sed -n 's/^description = "\(.*\)"/\1/p' config/scenarios/$$s.toml)"; \
+	    $(BIN)/keel batch --scenario config/scenarios/$$s.toml --crew-keys "$$tmp/keys.toml" --out "$$tmp/$$s.csv" --tracks "$$tmp/$$s.tracks.csv" --quiet >/dev/null; \
+	    tools/plot "$$tmp/$$s.csv" --tracks "$$tmp/$$s.tracks.csv" -o docs/plots/$$s.png --title "$$s: $$(sed -n 's/^description = "\(.*\)"/\1/p' config/scenarios/$$s.toml)"; \
 	    echo "  PLOT docs/plots/$$s.png"; \
 	  done; \
-	  $(BIN)/keel batch --demo --run-dir "$$tmp/demo" --rate 50 --out "$$tmp/demo.csv" --quiet >/dev/null; \
-	  tools/plot "$$tmp/demo.csv" -o docs/plots/demo-crew.png --title "make run's demo crew (keel batch --demo): 18 m, 090; 045; 60 m, 180"; \
+	  $(BIN)/keel batch --demo --run-dir "$$tmp/demo" --rate 50 --out "$$tmp/demo.csv" --tracks "$$tmp/demo.tracks.csv" --quiet >/dev/null; \
+	  tools/plot "$$tmp/demo.csv" --tracks "$$tmp/demo.tracks.csv" -o docs/plots/demo-crew.png --title "make run's demo crew (keel batch --demo): periscope depth, marks, torpedo on the merchant"; \
 	  echo "  PLOT docs/plots/demo-crew.png"

@@ -62,6 +62,7 @@ struct CommonRun {
   std::string vehicle_path;  // --vehicle FILE: [vehicle] file
   std::string scenario_path;  // batch --scenario FILE
   std::string csv_path;       // batch --out run.csv
+  std::string tracks_path;    // batch --tracks tracks.csv
   std::string sensors_path;   // batch --sensors-out sensors.json (trackers with their observations)
   std::string can_bus;     // --can SPEC
   std::string can_log;     // --can-log FILE
@@ -256,6 +257,13 @@ int finish(keel::app::Topology& topo, ExitCode rc_ok, const std::string& note = 
   if (auto* csv = topo.csv()) {
     std::string err;
     if (!csv->close(err)) {
+      std::cerr << "keel: " << err << '\n';
+      rc = ExitCode::kRuntimeFault;
+    }
+  }
+  if (auto* tracks = topo.tracks()) {
+    std::string err;
+    if (!tracks->close(err)) {
       std::cerr << "keel: " << err << '\n';
       rc = ExitCode::kRuntimeFault;
     }
@@ -536,6 +544,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   opt.scenario = scenario ? &*scenario : nullptr;
   opt.demo = o.demo ? &demo : nullptr;
   opt.csv_path = o.csv_path;
+  opt.tracks_path = o.tracks_path;
   opt.csv_interval_s = scenario ? scenario->output_interval_s : 0.0;
   if (o.duration_s > 0) {
     // Simulated seconds (README): a live run frozen by DIS Stop/Freeze runs on until its
@@ -798,6 +807,8 @@ int main(int argc, char** argv) {
                   "Judge the scenario's [[expect]]/[[reference]] entries: print expected, got and difference; "
                   "exit 5 when one fails");
   batch->add_option("--out", batch_opts.csv_path, "Write own-ship state as CSV here (a header row, then one row per output interval)");
+  batch->add_option("--tracks", batch_opts.tracks_path,
+                    "Write weapon and contact tracks as CSV here (t_s,id,kind,marking,north_m,east_m,depth_m,heading_deg,speed_mps,destroyed; one row per entity per output interval)");
   batch->add_option("--sensors-out", batch_opts.sensors_path,
                     "Write the sensors' trackers with every kept observation and the solution here (JSON; tools/tma-plot reads it)");
 
