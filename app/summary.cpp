@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <regex>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +15,8 @@
 #include "config/key_file.hpp"
 #include "net/dis/dis_contacts.hpp"
 #include "config/scenario.hpp"
+#include "config/sensors_loader.hpp"
+#include "config/weapons_loader.hpp"
 #include "net/dis/dis_component.hpp"
 #include "net/dis/text.hpp"
 #include "net/dis/udp_transport.hpp"
@@ -639,6 +642,34 @@ std::string check_file(const std::string& path, const std::string& text, config:
   if (config::looks_like_crew_config(text)) {
     config::check_crew_config(text, path, diag);
     return "crew configuration";
+  }
+  // The data files a vehicle or run names (issue 10, 11): each by the table only it has.
+  const auto has_table = [&text](const char* name, bool array) {
+    const std::regex re(std::string("(^|\n)[ \t]*\\[") + (array ? "\\[" : "") + name + (array ? "\\]" : "") +
+                        "\\]");
+    return std::regex_search(text, re);
+  };
+  if (config::looks_like_sensors(text)) {
+    kernel::sensors::SensorsConfig cfg;
+    (void)config::load_sensors_file(text, path, diag, cfg);
+    return "sensors file";
+  }
+  if (has_table("torpedo", false)) {
+    kernel::weapons::TorpedoSpec spec;
+    (void)config::load_torpedo_file(text, path, diag, spec);
+    return "torpedo file";
+  }
+  if (has_table("missile", false)) {
+    // A Harpoon has a seeker (seeker_enable, ...); a Tomahawk flies a mission's waypoints.
+    const bool harpoon = std::regex_search(text, std::regex("(^|\n)[ \t]*seeker_enable[ \t]*="));
+    kernel::weapons::MissileSpec spec;
+    (void)config::load_missile_file(text, path, diag, spec, harpoon);
+    return harpoon ? "missile file (Harpoon)" : "missile file (Tomahawk)";
+  }
+  if (has_table("waypoints", true)) {
+    kernel::weapons::Mission m;
+    (void)config::load_mission_file(text, path, diag, dynamics::NedOrigin(), m);
+    return "mission file";
   }
   (void)read_run_config(text, path, files, diag);
   return "run configuration";

@@ -42,7 +42,8 @@ std::string sensors_json(Topology& topo, bool history);
 // One status line (also used for the final line so it matches the summary).
 std::string status_line(const kernel::StatusSnapshot& s);
 
-// Validates a file by its kind (run configuration, vehicle, scenario). Returns the kind.
+// Validates a file by its kind (run configuration, vehicle, scenario, crew configuration, key
+// file, sensors, torpedo, missile or mission file). Returns the kind.
 std::string check_file(const std::string& path, const std::string& text, config::FileBundle& files,
                        config::Diagnostics& diag);
 

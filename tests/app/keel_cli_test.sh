@@ -3,7 +3,7 @@
 set -u
 keel=${KEEL_BIN:?}/keel
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
-plan 49
+plan 53
 tmp=$(mktemp -d /tmp/keel-cli.XXXXXX)
 at_exit 'rm -rf "$tmp"'
 json() { /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read().strip().splitlines()[-1]); print($1)"; }
@@ -32,6 +32,24 @@ printf '[kernel]\nrate_hz = 50\nspeed_of_light = 3\n' >"$tmp/unknown.toml"
 "$keel" check-config "$tmp/unknown.toml" >/dev/null 2>"$tmp/err"; rc=$?
 check "check-config: unknown key exits 3 naming it" test $rc -eq 3 -a -n "$(grep "unknown.toml:3: kernel.speed_of_light: unknown key" "$tmp/err")"
 "$keel" check-config "${KEEL_ROOT:?}/config/keel.toml" >/dev/null 2>&1; check "check-config accepts the shipped config" test $? -eq 0
+# The data files a vehicle names (weapons, missions, sensors) are checked by their kind, not
+# read as a run configuration full of unknown keys.
+"$keel" check-config "$KEEL_ROOT"/config/weapons/*.toml "$KEEL_ROOT"/config/missions/*.toml \
+  "$KEEL_ROOT"/config/sensors/sonar.toml >"$tmp/out" 2>"$tmp/err"
+check "check-config accepts the shipped weapon, mission and sensors files ($(head -c 200 "$tmp/err" | tr "\n" " "))" \
+  test $? -eq 0 -a "$(grep -c ': ok$' "$tmp/out")" -eq "$(ls "$KEEL_ROOT"/config/weapons/*.toml "$KEEL_ROOT"/config/missions/*.toml | wc -l | awk '{print $1 + 1}')"
+sed 's/^lethal_radius = { value = [0-9.]*/lethal_radius = { value = 9000/' "$KEEL_ROOT/config/weapons/heavyweight-torpedo.toml" >"$tmp/torp.toml"
+"$keel" check-config "$tmp/torp.toml" >/dev/null 2>"$tmp/err"; rc=$?
+check "check-config: a torpedo file's out-of-range lethal radius exits 3 naming file:line ($(head -c 200 "$tmp/err" | tr "\n" " "))" \
+  test $rc -eq 3 -a -n "$(grep -E "torp.toml:[0-9]+: torpedo.lethal_radius" "$tmp/err")"
+sed 's/^seeker_range = /seeker_rnage = /' "$KEEL_ROOT/config/weapons/harpoon.toml" >"$tmp/harpoon.toml"
+"$keel" check-config "$tmp/harpoon.toml" >/dev/null 2>"$tmp/err"; rc=$?
+check "check-config: a misspelt Harpoon key exits 3 naming it ($(head -c 200 "$tmp/err" | tr "\n" " "))" \
+  test $rc -eq 3 -a -n "$(grep -E "harpoon.toml:[0-9]+: missile.seeker_rnage: unknown key" "$tmp/err")"
+sed '0,/^lat_deg = .*/s//lat_deg = 95.0/' "$KEEL_ROOT/config/missions/strike-1.toml" >"$tmp/mission.toml"
+"$keel" check-config "$tmp/mission.toml" >/dev/null 2>"$tmp/err"; rc=$?
+check "check-config: a mission waypoint at latitude 95 exits 3 naming file:line ($(head -c 200 "$tmp/err" | tr "\n" " "))" \
+  test $rc -eq 3 -a -n "$(grep -E "mission.toml:[0-9]+: waypoints.*lat_deg" "$tmp/err")"
 printf 'not a log' >"$tmp/garbage.log"
 "$keel" replay "$tmp/garbage.log" >/dev/null 2>"$tmp/err"; rc=$?
 check "replay of a non-log exits 3 with the reason" test $rc -eq 3 -a -n "$(grep "bad magic" "$tmp/err")"
