@@ -409,6 +409,10 @@ bool WeaponsComponent::launch(WeaponKind kind, uint8_t tube, double course_rad, 
   w->kind = kind;
   w->tube = tube;
   const NetEntity me = net_ != nullptr ? net_->own_id() : NetEntity{1, 1, 1};
+  // Weapon entity numbers 1000..60999 in turn, skipping the own ship's (same site and
+  // application: a weapon with the boat's id would make every receiver merge the two).
+  if (static_cast<uint16_t>(1000 + next_entity_) == me.entity)
+    next_entity_ = static_cast<uint16_t>((next_entity_ + 1) % 60000);
   w->id = {me.site, me.application, static_cast<uint16_t>(1000 + next_entity_)};
   next_entity_ = static_cast<uint16_t>((next_entity_ + 1) % 60000);
   const double h = own_.heading_rad;

@@ -115,11 +115,12 @@ class FakeContacts final : public ContactList, public ContactDamage {
 // Records what the weapons send.
 class RecordingNet final : public WeaponsNet {
  public:
-  [[nodiscard]] NetEntity own_id() const noexcept override { return {1, 3101, 1}; }
-  uint16_t fire(const MunitionType& m, NetEntity, NetEntity target, const WeaponPose&, double,
-                int64_t) noexcept override {
+  [[nodiscard]] NetEntity own_id() const noexcept override { return own; }
+  uint16_t fire(const MunitionType& m, NetEntity munition, NetEntity target, const WeaponPose&,
+                double, int64_t) noexcept override {
     ++fires;
     last_munition = m;
+    last_munition_id = munition;
     last_target = target;
     return ++event;
   }
@@ -146,7 +147,8 @@ class RecordingNet final : public WeaponsNet {
   uint16_t event = 0, last_event = 0;
   uint8_t damage = 0;
   MunitionType last_munition{};
-  NetEntity last_target{}, last_det_target{};
+  NetEntity own{1, 3101, 1};  // the own ship's DIS id (weapon ids must never equal it)
+  NetEntity last_target{}, last_det_target{}, last_munition_id{};
   DetonationResult last_result = DetonationResult::kDud;
   std::vector<RemoteDetonation> remote;  // reserved by the test before the run
 };

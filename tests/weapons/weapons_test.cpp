@@ -192,6 +192,32 @@ TEST(WeaponsRefusals, LoadExhaustedAndTubeBusy) {
   UNSIGNED_LONGS_EQUAL(3, r.w->readout().refusals);
 }
 
+// A weapon's DIS entity id is the own simulation's site and application with an entity number
+// of its own: never the own ship's, whatever entity number the run configuration gives the
+// boat (weapon numbers start at 1000; an own entity of 1000 or 1001 collided before).
+TEST(WeaponsTubes, WeaponIdsNeverTakeTheOwnShipsId) {
+  for (uint16_t own_entity : {uint16_t{1000}, uint16_t{1001}}) {
+    Rig r;
+    r.net.own = {1, 3101, own_entity};
+    r.ctl.set(Field::kTorpedoCourseDeg, 90);
+    for (int tube = 1; tube <= 2; ++tube) {
+      r.ready_tube(tube);
+      r.press(Field::kTorpedoFire);
+      CHECK(r.net.last_munition_id.site == 1 && r.net.last_munition_id.application == 3101);
+      CHECK_TEXT(r.net.last_munition_id.entity != own_entity,
+                 "a weapon took the own ship's entity id");
+    }
+    LONGS_EQUAL(2, r.net.fires);
+    UNSIGNED_LONGS_EQUAL(2, r.w->in_flight());
+    uint16_t a = 0, b = 0;
+    for (const auto& w : r.w->pool()) {
+      if (!w.active) continue;
+      (a == 0 ? a : b) = w.id.entity;
+    }
+    CHECK(a != 0 && b != 0 && a != b && a != own_entity && b != own_entity);
+  }
+}
+
 TEST_GROUP(WeaponsTorpedo){};
 
 // Issue 10 acceptance: a torpedo fired on a perfect solution at a non-manoeuvring target hits
@@ -298,7 +324,8 @@ TEST(WeaponsTorpedo, WirePartsWhenTheBoatTurnsHard) {
   r.press(Field::kTorpedoFire);
   r.run_s(5);
   const Weapon* t = nullptr;
-  for (const auto& w : r.w->pool()) if (w.active) t = &w;
+  for (const auto& w : r.w->pool())
+    if (w.active) t = &w;
   CHECK(t != nullptr && t->wire);
   for (int i = 0; i < 5; ++i) {  // 2 deg/s: past the 1 deg/s the spool stands
     r.own.heading_rad += 2.0 * kDeg * r.dt_s;
