@@ -116,7 +116,7 @@ TEST_SUPPORT_OBJS := $(patsubst %,$(OBJ)/%.o,$(call find_srcs,tests/support))
 
 ALL_LDLIBS = $(EXTRA_LDLIBS) $(LDLIBS)
 
-.PHONY: all deps run test test-unit test-under-load bench clean format lint
+.PHONY: all deps run test test-unit test-under-load bench soak clean format lint
 all: $(TOOL_BINS) $(TEST_BINS)
 
 deps:
@@ -180,6 +180,14 @@ test-under-load: deps
 bench: deps
 	@$(MAKE) --no-print-directory all
 	@tools/bench/run_all.sh $(BIN)
+
+# The issue-16 soak: SOAK_HOURS simulated hours (default 24) at 50 Hz with seeded random crew
+# orders and 1,000 remote entities; no allocation, nothing non-finite, replay identical.
+# make test runs the same script for half an hour.
+SOAK_HOURS ?= 24
+soak: deps
+	@$(MAKE) --no-print-directory $(BIN)/keel
+	@SOAK_HOURS=$(SOAK_HOURS) KEEL_BIN=$(CURDIR)/$(BIN) KEEL_ROOT=$(CURDIR) bash tests/app/soak_test.sh
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp' '*.h' '*.c')

@@ -168,7 +168,7 @@ std::optional<Scenario> load_scenario(const std::string& text, const std::string
     c.finish();
     sc.contacts.push_back(std::move(k));
   }
-  if (sc.contacts.size() > 255) root.error("contacts", "at most 255 scenario contacts");
+  if (sc.contacts.size() > 1000) root.error("contacts", "at most 1000 scenario contacts");
   read_claims_and_faults(root, sc.crew);
   read_scenario_checks(root, file, sc.duration_s, sc.checks);
   root.finish();
