@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include "tools/keel-render/gl.hpp"
 #include "tools/keel-render/image.hpp"
@@ -81,12 +80,14 @@ uniform vec3 u_sun;
 const float kEarthR = 6371000.0;
 const float kWaterVis = 40.0;
 const float kAirVis = 22000.0;
-vec3 sky(vec3 d) {
+// ls: log2 of the cosine between d and the sun (the sun's terms are powers of it: one log2).
+vec3 sky_l(vec3 d, float ls) {
   float el = clamp(d.y, 0.0, 1.0);
   vec3 c = mix(vec3(0.72, 0.80, 0.88), vec3(0.20, 0.40, 0.78), pow(el, 0.45));
-  float s = max(dot(d, u_sun), 0.0);
-  return c + vec3(1.0, 0.9, 0.7) * (pow(s, 800.0) * 4.0 + pow(s, 12.0) * 0.12);
+  return c + vec3(1.0, 0.9, 0.7) * (exp2(800.0 * ls) * 4.0 + exp2(12.0 * ls) * 0.12);
 }
+float log2_sun(vec3 d) { return log2(max(dot(d, u_sun), 1e-30)); }
+vec3 sky(vec3 d) { return sky_l(d, log2_sun(d)); }
 vec3 haze() { return vec3(0.68, 0.76, 0.84); }
 vec3 water_fog(float depth) { return vec3(0.05, 0.28, 0.36) * exp(-max(depth, 0.0) / 45.0); }
 vec3 fog_air(vec3 c, float dist) { return mix(haze(), c, exp(-dist / kAirVis)); }
@@ -109,36 +110,85 @@ void main() {
 }
 )GLSL";
 
+// The wave carpets: the wave model evaluated here, per vertex, from the same component list
+// as dynamics::WaveField (amplitude, wavenumber vector, phase): the CPU passes each
+// component's phase at the carpet's centre and this frame's time, reduced in double
+// (Renderer::Impl::wave_uniforms), so the shader's sums are over small local arguments and
+// float is precise to far below a pixel. Heights need not be bit-identical to the kernel's
+// (keel-render --probe is); they are the same sum, every component at every vertex (the
+// geometric rings are the level of detail). It was computed on the CPU in double with the
+// kernel's own sin/cos, 8 321 vertices x 64 components every frame: 42 % of the frame's CPU.
+const char* const kCarpetVs = R"GLSL(
+layout(location = 0) in vec3 a_pos;   // x east, z south, metres from the carpet's centre
+layout(location = 1) in vec3 a_attr;  // x: fade to flat (1 inside, 0 at the edge)
+uniform mat4 u_vp;
+uniform vec3 u_center;                // the carpet's centre (GL, relative to the own ship)
+uniform vec4 u_wave[64];              // k east, -k north (rad/m), amplitude (m), phase at the centre now
+uniform int u_nwave;
+out vec3 v_pos;
+out vec3 v_n;
+void main() {
+  vec2 q = a_pos.xz;
+  float fade = a_attr.x;
+  float h = 0.0;
+  vec2 g = vec2(0.0);
+  if (fade > 0.0) {
+    for (int i = 0; i < u_nwave; ++i) {
+      vec4 c = u_wave[i];
+      float ph = c.x * q.x + c.y * q.y + c.w;
+      h += c.z * cos(ph);
+      g -= (c.z * sin(ph)) * c.xy;
+    }
+  }
+  vec3 p = u_center + vec3(q.x, fade * h, q.y);
+  vec2 d = p.xz - u_eye.xz;
+  p.y -= dot(d, d) / (2.0 * kEarthR);  // the earth's curvature, as the far ocean's
+  v_pos = p;
+  v_n = vec3(-fade * g.x, 1.0, -fade * g.y);
+  gl_Position = u_vp * vec4(p, 1.0);
+}
+)GLSL";
+
 // One shading for the far ocean and the wave carpet: Fresnel mix of the water body and the
 // reflected sky, sun glitter, air fog; from below, Snell's window and the undersea fog.
 const char* const kSeaFs = R"GLSL(
 in vec3 v_pos;
 in vec3 v_n;
-uniform vec2 u_offset;   // world (east, -north) of the GL origin
-uniform float u_time;
 uniform float u_detail;  // slope of the short-wave detail (0: calm)
-uniform vec2 u_downwind; // direction the waves travel (x east, z south)
+uniform vec4 u_det[4];   // short waves: k (x, z), phase at the GL origin now, wavelength (m)
 uniform float u_hs;
 out vec4 o_color;
 float g_rough = 0.0;
 // Short wind waves below the wave model's shortest component, for the eye only: normals,
 // never heights; the same function of world position on the carpet and the far ocean.
+// Each wave's wavenumber vector and its phase at the GL origin (the own ship) at this
+// frame's time come from the CPU (draw_3d, in double); they fade out between 40 and 200
+// wavelengths away.
+// cos(x) to within 0.001 for the eye: a parabola refined once (Mesa's exact cos costs
+// llvmpipe several times more, and these four run for every sea pixel).
+float fast_cos(float x) {
+  float t = 2.0 * fract(x * 0.15915494 + 0.75) - 1.0;  // cos(x) = sin(pi t)
+  float y = 4.0 * t * (1.0 - abs(t));
+  return y + 0.225 * (y * abs(y) - y);
+}
 vec3 detail_normal(vec3 p, float dist) {
-  vec2 w = p.xz + u_offset;
+  vec2 w = p.xz;
   vec2 g = vec2(0.0);
-  float lambda = 13.0;
   float a = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    float th = (float(i) - 1.5) * 0.55;
-    vec2 d = vec2(u_downwind.x * cos(th) - u_downwind.y * sin(th), u_downwind.x * sin(th) + u_downwind.y * cos(th));
-    float k = 6.2831853 / lambda;
-    float omega = sqrt(9.81 * k);
-    float fade = 1.0 - smoothstep(lambda * 40.0, lambda * 200.0, dist);
-    float s = cos(k * dot(d, w) - omega * u_time + float(i) * 1.7);
-    g += d * (s * fade * u_detail);
-    a += fade;
-    lambda *= 0.55;
+  if (dist > u_det[0].w * 200.0) {  // past the longest one's fade: all averaged out
+    g_rough = u_detail > 0.0 ? 1.0 : 0.0;
+    return vec3(0.0, 1.0, 0.0);
   }
+  // Written out (constant indices: no per-pixel gather from the uniform array).
+  vec4 f4 = vec4(1.0) - smoothstep(vec4(u_det[0].w, u_det[1].w, u_det[2].w, u_det[3].w) * 40.0,
+                                   vec4(u_det[0].w, u_det[1].w, u_det[2].w, u_det[3].w) * 200.0, vec4(dist));
+  // direction = k / |k|, 1 / |k| = lambda / 2 pi
+  g += u_det[0].xy * (fast_cos(dot(u_det[0].xy, w) + u_det[0].z) * f4.x * u_det[0].w);
+  g += u_det[1].xy * (fast_cos(dot(u_det[1].xy, w) + u_det[1].z) * f4.y * u_det[1].w);
+  g += u_det[2].xy * (fast_cos(dot(u_det[2].xy, w) + u_det[2].z) * f4.z * u_det[2].w);
+  g += u_det[3].xy * (fast_cos(dot(u_det[3].xy, w) + u_det[3].z) * f4.w * u_det[3].w);
+  g *= u_detail * 0.15915494;
+  a = f4.x + f4.y + f4.z + f4.w;
   g_rough = u_detail > 0.0 ? 1.0 - a / 4.0 : 0.0;  // detail averaged out with distance
   return normalize(vec3(-g.x, 1.0, -g.y));
 }
@@ -146,13 +196,15 @@ vec3 water_above(vec3 p, vec3 n) {
   vec3 v = normalize(u_eye - p);
   float cosi = clamp(dot(n, v), 0.0, 1.0);
   // Fresnel; facets too small to draw still scatter: the far sea reflects less than a mirror.
-  float f = min(0.02 + 0.98 * pow(1.0 - cosi, 5.0), 0.65 - 0.2 * g_rough);
+  float m = 1.0 - cosi, m2 = m * m;
+  float f = min(0.02 + 0.98 * (m2 * m2 * m), 0.65 - 0.2 * g_rough);
   vec3 r = reflect(-v, n);
   r.y = abs(r.y);
   vec3 body = vec3(0.02, 0.10, 0.14) * (0.55 + 0.45 * max(u_sun.y, 0.0));
   body += vec3(0.0, 0.07, 0.06) * clamp(p.y / max(u_hs, 0.1), 0.0, 1.0);  // light through the crests
-  float glitter = pow(max(dot(r, u_sun), 0.0), 300.0) * 1.5;
-  return mix(body, sky(r) * 0.85, f) + vec3(glitter);
+  float ls = log2_sun(r);
+  float glitter = exp2(300.0 * ls) * 1.5;
+  return mix(body, sky_l(r, ls) * 0.85, f) + vec3(glitter);
 }
 vec3 water_below(vec3 p, vec3 n) {
   vec3 d = normalize(p - u_eye);
@@ -352,13 +404,24 @@ struct Mesh {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));  // NOLINT(performance-no-int-to-ptr): GL's buffer offset
     count = static_cast<GLsizei>(d.i.size());
   }
   void draw() const {
     glBindVertexArray(vao);
     glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
   }
+};
+
+// A polar grid in GL: its mesh, and the index ranges draw_polar picks from.
+struct Polar {
+  Mesh mesh;
+  int ns = 0;
+  size_t always = 0;     // indices always drawn (centre fan and the innermost rings)
+  size_t per_wedge = 0;  // then indices per wedge, ns wedges
+  double r_in = 0, r_out = 0;  // the wedges' radii
+  std::vector<double> ring_in;  // inner radius of each wedge's quads, inner to outer
+  size_t triangles = 0;
 };
 
 double hull_shape(double t) {  // bow ellipse, parallel midbody, tapered stern
@@ -412,12 +475,16 @@ struct Vertex2d {
 struct Renderer::Impl {
   RenderOptions opt;
   const dynamics::WaveField* waves = nullptr;
-  GLuint sea_prog = 0, sky_prog = 0, obj_prog = 0, ui_prog = 0;
-  Mesh carpet, far, bottom, sub, ship, torpedo, missile, ccarpet;
+  GLuint sea_prog = 0, carpet_prog = 0, sky_prog = 0, obj_prog = 0, ui_prog = 0;
+  Polar carpet, far, ccarpet;
+  Mesh bottom, sub, ship, torpedo, missile;
   GLuint ui_vao = 0, ui_vbo = 0;
-  MeshData carpet_data, ccarpet_data;
-  std::vector<double> ring_r, cring_r;
-  size_t carpet_tris = 0, far_tris = 0, bottom_tris = 0, ccarpet_tris = 0;
+  GLsizeiptr ui_capacity = 0;
+  static constexpr size_t kMaxShaderWaves = 64;  // kCarpetVs: u_wave[64]
+  static_assert(dynamics::kWaveComponents <= kMaxShaderWaves, "kCarpetVs holds every wave component");
+  std::array<float, 4 * kMaxShaderWaves> wave_u{};
+  GLint u_wave = -1, u_nwave = -1, u_center = -1;
+  size_t bottom_tris = 0;
   std::vector<Vertex2d> ui;
   Vec3f sun = Vec3f(0.35f, 0.55f, -0.75f).normalized();
 
@@ -430,40 +497,70 @@ struct Renderer::Impl {
   }
 
   // A polar grid: a centre vertex and nr rings of ns vertices, radii growing geometrically
-  // from r0 to R (fine near the centre, coarse at the edge).
-  static void build_polar(int nr, int ns, double r0, double R, std::vector<double>& radii, MeshData& m) {
-    radii.clear();
+  // from r0 to R (fine near the centre, coarse at the edge: the level of detail). Static:
+  // each vertex carries its position about the centre and its fade to flat (waves fade out
+  // from taper * R to R, where the far ocean takes over); the heights are the carpet vertex
+  // shader's (kCarpetVs). Indices: the centre fan and the rings inside kWedgeFromM always,
+  // then the rest wedge by wedge (one segment's angle, inner rings to outer), so a frame
+  // draws only the wedges its view can see (draw_polar).
+  static constexpr double kWedgeFromM = 4.0;
+  static void build_polar(int nr, int ns, double r0, double R, double taper, Polar& pg) {
+    MeshData m;
+    std::vector<double> radii;
+    radii.reserve(static_cast<size_t>(nr));
     for (int i = 0; i < nr; ++i) radii.push_back(r0 * std::pow(R / r0, static_cast<double>(i) / (nr - 1)));
-    m = MeshData{};
-    m.vert({0, 0, 0}, {0, 1, 0});  // centre
+    const double r_taper = taper * R;
+    auto attr = [&](double r) {
+      double fade = 1.0;
+      if (r > r_taper) {
+        const double u = std::min(1.0, (r - r_taper) / (R - r_taper));
+        fade = 1.0 - u * u * (3.0 - 2.0 * u);
+      }
+      return Vec3f(static_cast<float>(fade), 0.0f, 0.0f);
+    };
+    m.vert({0, 0, 0}, attr(0.0));  // centre
     for (int i = 0; i < nr; ++i) {
-      for (int j = 0; j < ns; ++j) m.vert({0, 0, 0}, {0, 1, 0});
+      const double r = radii[static_cast<size_t>(i)];
+      for (int j = 0; j < ns; ++j) {
+        const double a = 2.0 * kPi * j / ns;
+        m.vert({static_cast<float>(r * std::sin(a)), 0.0f, static_cast<float>(-r * std::cos(a))}, attr(r));
+      }
     }
     for (int j = 0; j < ns; ++j) {
       const auto a = static_cast<uint32_t>(1 + j), b = static_cast<uint32_t>(1 + (j + 1) % ns);
       m.i.insert(m.i.end(), {0u, b, a});
     }
-    for (int i = 0; i + 1 < nr; ++i) {
-      for (int j = 0; j < ns; ++j) {
-        const auto a = static_cast<uint32_t>(1 + i * ns + j), b = static_cast<uint32_t>(1 + i * ns + (j + 1) % ns);
-        const auto c = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
-        m.i.insert(m.i.end(), {a, b, d, a, d, c});
-      }
+    int split = 0;
+    while (split + 1 < nr && radii[static_cast<size_t>(split)] < kWedgeFromM) ++split;
+    auto quad = [&](int i, int j) {
+      const auto a = static_cast<uint32_t>(1 + i * ns + j), b = static_cast<uint32_t>(1 + i * ns + (j + 1) % ns);
+      const auto c = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
+      m.i.insert(m.i.end(), {a, b, d, a, d, c});
+    };
+    for (int i = 0; i < split; ++i) {
+      for (int j = 0; j < ns; ++j) quad(i, j);
     }
+    pg.always = m.i.size();
+    for (int j = 0; j < ns; ++j) {
+      for (int i = split; i + 1 < nr; ++i) quad(i, j);
+    }
+    pg.per_wedge = 6 * static_cast<size_t>(nr - 1 - split);
+    pg.ring_in.assign(radii.begin() + split, radii.end() - 1);
+    pg.ns = ns;
+    pg.r_in = radii[static_cast<size_t>(split)];
+    pg.r_out = R;
+    pg.triangles = m.i.size() / 3;
+    pg.mesh.upload(m);
   }
 
   void build_carpet() {
     const int ns = opt.carpet_segments;
     const double R = opt.carpet_radius_m;
-    build_polar(opt.carpet_rings, ns, 1.5, R, ring_r, carpet_data);
-    carpet_tris = carpet_data.i.size() / 3;
-    carpet.upload(carpet_data, GL_DYNAMIC_DRAW);
-    build_polar(opt.contact_carpet_rings, opt.contact_carpet_segments, 2.0, opt.contact_carpet_radius_m, cring_r,
-                ccarpet_data);
-    ccarpet_tris = ccarpet_data.i.size() / 3;
-    ccarpet.upload(ccarpet_data, GL_DYNAMIC_DRAW);
+    build_polar(opt.carpet_rings, ns, 1.5, R, opt.carpet_taper, carpet);
+    build_polar(opt.contact_carpet_rings, opt.contact_carpet_segments, 2.0, opt.contact_carpet_radius_m,
+                opt.carpet_taper, ccarpet);
     // The far ocean: flat rings from the carpet's edge (the same segments: no gap, no
-    // T-junction) to 80 km, every vertex at the mean sea level.
+    // T-junction) to 80 km, every vertex at the mean sea level, wedge by wedge.
     MeshData f;
     const int fr = 48;
     for (int i = 0; i < fr; ++i) {
@@ -473,72 +570,113 @@ struct Renderer::Impl {
         f.vert({static_cast<float>(r * std::sin(a)), 0.0f, static_cast<float>(-r * std::cos(a))}, {0, 1, 0});
       }
     }
-    // Outer rings first: drawn in this order without depth, a nearer ring hides a farther
-    // one (past the horizon the earth's curvature puts the far rings behind the near sea).
-    for (int i = fr - 2; i >= 0; --i) {
-      for (int j = 0; j < ns; ++j) {
+    // Inner rings first in each wedge: drawn in this order without depth, each pixel is
+    // claimed by the first (nearest) ring that covers it and never shaded again (stencil
+    // bit 4): past the horizon the earth's curvature folds the far rings behind the near
+    // sea, which is the one seen.
+    for (int j = 0; j < ns; ++j) {
+      for (int i = 0; i + 1 < fr; ++i) {
         const auto a = static_cast<uint32_t>(i * ns + j), b = static_cast<uint32_t>(i * ns + (j + 1) % ns);
-        const auto c = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
-        f.i.insert(f.i.end(), {a, b, d, a, d, c});
+        const auto c2 = a + static_cast<uint32_t>(ns), d = b + static_cast<uint32_t>(ns);
+        f.i.insert(f.i.end(), {a, b, d, a, d, c2});
       }
     }
-    far_tris = f.i.size() / 3;
-    far.upload(f);
+    far.always = 0;
+    far.ring_in.clear();
+    for (int i = 0; i + 1 < fr; ++i) far.ring_in.push_back(R * std::pow(kFarRadiusM / R, static_cast<double>(i) / (fr - 1)));
+    far.per_wedge = 6 * static_cast<size_t>(fr - 1);
+    far.ns = ns;
+    far.r_in = R;
+    far.r_out = kFarRadiusM;
+    far.triangles = f.i.size() / 3;
+    far.mesh.upload(f);
   }
 
-  // Heights and normals of the carpet around (n0, e0) at time t: dynamics::WaveField::sample,
-  // the kernel's own function; the waves fade to flat over the outer rings.
-  void update_carpet(double n0, double e0, double t_s) {
-    update_polar(carpet, carpet_data, ring_r, opt.carpet_segments, opt.carpet_radius_m, opt.carpet_taper, 0.0, 0.0,
-                 n0, e0, t_s);
+  // What the frame's eye sees of the ground plane: its position and the azimuths (clockwise
+  // from north) within half_az of yaw; all of them when it looks steeply up or down.
+  struct Sight {
+    double x = 0, z = 0;  // GL x east, z south
+    double yaw = 0, half_az = kPi;
+  };
+  // Draws the polar grid centred (cn, ce) m from the own ship: the always-drawn part and the
+  // wedges the eye can see (a wedge is tested by its corners and arc middles; one that
+  // spans more than half a turn seen from the eye, i.e. the eye beside it, is drawn).
+  // Returns the triangles drawn.
+  static size_t draw_polar(const Polar& pg, double cn, double ce, const Sight& sight, double max_r = 1e30) {
+    size_t drawn = pg.always / 3;
+    glBindVertexArray(pg.mesh.vao);
+    if (pg.always > 0) glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(pg.always), GL_UNSIGNED_INT, nullptr);
+    const auto wrap = [](double a) { return std::remainder(a, 2.0 * kPi); };
+    auto visible = [&](int j) {
+      if (sight.half_az >= kPi) return true;
+      const double a0 = 2.0 * kPi * j / pg.ns, a1 = 2.0 * kPi * (j + 1) / pg.ns, am = 0.5 * (a0 + a1);
+      double lo = 0, hi = 0, first = 0;
+      int k = 0;
+      for (const double r : {pg.r_in, pg.r_out}) {
+        for (const double a : {a0, am, a1}) {
+          const double e = ce + r * std::sin(a) - sight.x, n = cn + r * std::cos(a) + sight.z;
+          const double az = std::atan2(e, n);
+          if (k++ == 0) {
+            first = az;
+            continue;
+          }
+          const double d = wrap(az - first);
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+      }
+      if (hi - lo > kPi) return true;
+      // The wedge's azimuths [first + lo, first + hi] against the view's [yaw -+ half_az].
+      const double c = wrap(first + 0.5 * (lo + hi) - sight.yaw);
+      return std::fabs(c) <= sight.half_az + 0.5 * (hi - lo);
+    };
+    // Rings of each wedge up to max_r (the far ocean: a ring past the horizon is hidden by
+    // the earth, and drawn without depth it would claim pixels of a neighbouring wedge's
+    // nearer sea); whole wedges in runs of neighbours.
+    size_t quads = pg.per_wedge / 6;
+    if (max_r < pg.r_out) {
+      quads = 0;
+      while (quads < pg.per_wedge / 6 && pg.ring_in[quads] < max_r) ++quads;
+    }
+    const size_t part = 6 * quads;
+    int j = 0;
+    while (j < pg.ns) {
+      if (!visible(j)) {
+        ++j;
+        continue;
+      }
+      const int j0 = j;
+      ++j;
+      if (part == pg.per_wedge) {
+        while (j < pg.ns && visible(j)) ++j;
+      }
+      const size_t first = pg.always + static_cast<size_t>(j0) * pg.per_wedge;
+      const size_t count = part == pg.per_wedge ? static_cast<size_t>(j - j0) * pg.per_wedge : part;
+      if (count == 0) continue;
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(first * sizeof(uint32_t)));  // NOLINT(performance-no-int-to-ptr): GL's offset
+      drawn += count / 3;
+    }
+    return drawn;
   }
-  // The same for any polar carpet centred (cn, ce) metres from the own ship at (n0, e0):
-  // vertices are relative to the own ship, like the own carpet's, so one view matrix draws both.
-  void update_polar(const Mesh& mesh, MeshData& data, const std::vector<double>& radii, int ns, double R,
-                    double taper, double cn, double ce, double n0, double e0, double t_s) {
-    const int nr = static_cast<int>(radii.size());
-    const double r_taper = taper * R;
-    auto put = [&](size_t k, double dn, double de) {
-      const double r = std::sqrt(dn * dn + de * de);
-      double h = 0, sn = 0, se = 0;
-      if (waves != nullptr && !waves->calm()) {
-        double fade = 1.0;
-        if (r > r_taper) {
-          const double u = std::min(1.0, (r - r_taper) / (R - r_taper));
-          fade = 1.0 - u * u * (3.0 - 2.0 * u);
-        }
-        if (fade > 0.0) {
-          const dynamics::WaveSample s = waves->sample(n0 + cn + dn, e0 + ce + de, t_s);
-          h = fade * s.height_m;
-          sn = fade * s.slope_n;
-          se = fade * s.slope_e;
-        }
-      }
-      float* v = &data.v[k * 6];
-      v[0] = static_cast<float>(ce + de);
-      v[1] = static_cast<float>(h);
-      v[2] = static_cast<float>(-(cn + dn));
-      const Vec3f nrm = Vec3f(static_cast<float>(-se), 1.0f, static_cast<float>(sn)).normalized();
-      v[3] = nrm.x(), v[4] = nrm.y(), v[5] = nrm.z();
-    };
-    put(0, 0, 0);
-    auto rings = [&](int i0, int i1) {
-      for (int i = i0; i < i1; ++i) {
-        for (int j = 0; j < ns; ++j) {
-          const double a = 2.0 * kPi * j / ns;
-          put(static_cast<size_t>(1 + i * ns + j), radii[static_cast<size_t>(i)] * std::cos(a),
-              radii[static_cast<size_t>(i)] * std::sin(a));
-        }
-      }
-    };
-    // The rings split over the cores (llvmpipe's threads wait for the vertices anyway).
-    const int nt = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
-    std::vector<std::thread> pool;
-    for (int k = 1; k < nt; ++k) pool.emplace_back(rings, nr * k / nt, nr * (k + 1) / nt);
-    rings(0, nr / nt);
-    for (auto& th : pool) th.join();
-    glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(data.v.size() * sizeof(float)), data.v.data());
+
+  // The carpet shader's component list for a carpet centred (cn, ce) metres from the own
+  // ship at (n0, e0) at time t: each component's phase at the centre, reduced in double.
+  void wave_uniforms(double cn, double ce, double n0, double e0, double t_s) {
+    const size_t n = waves != nullptr ? std::min<size_t>(waves->size(), kMaxShaderWaves) : 0;
+    const double north = n0 + cn, east = e0 + ce;
+    for (size_t i = 0; i < n; ++i) {
+      const dynamics::WaveComponent& c = waves->component(i);
+      const double ph = std::remainder(c.k_n * north + c.k_e * east - c.omega_rps * t_s + c.phase_rad, 2.0 * kPi);
+      float* u = &wave_u[4 * i];
+      u[0] = static_cast<float>(c.k_e);
+      u[1] = static_cast<float>(-c.k_n);
+      u[2] = static_cast<float>(c.amplitude_m);
+      u[3] = static_cast<float>(ph);
+    }
+    glUniform4fv(u_wave, static_cast<GLsizei>(std::max<size_t>(n, 1)), wave_u.data());
+    glUniform1i(u_nwave, static_cast<GLint>(n));
+    glUniform3f(u_center, static_cast<float>(ce), 0.0f, static_cast<float>(-cn));
   }
 
   void line(float x0, float y0, float x1, float y1, float w, const std::array<float, 4>& c) {
@@ -567,16 +705,26 @@ struct Renderer::Impl {
       x += 6 * px;
     }
   }
-  void flush_ui(int w, int h) {
+  // Draws the queued 2-D triangles; the vertex buffer grows when it must and is otherwise
+  // rewritten in place (no reallocation per frame). Opaque ones (the eyepiece's black
+  // surround) skip blending.
+  void flush_ui(int w, int h, bool blend = true) {
     if (ui.empty()) return;
     glDisable(GL_DEPTH_TEST);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    if (blend) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    }
     glUseProgram(ui_prog);
     glUniform2f(glGetUniformLocation(ui_prog, "u_size"), static_cast<float>(w), static_cast<float>(h));
     glBindVertexArray(ui_vao);
     glBindBuffer(GL_ARRAY_BUFFER, ui_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ui.size() * sizeof(Vertex2d)), ui.data(), GL_STREAM_DRAW);
+    const auto bytes = static_cast<GLsizeiptr>(ui.size() * sizeof(Vertex2d));
+    if (bytes > ui_capacity) {
+      ui_capacity = std::max<GLsizeiptr>(2 * bytes, 64 * 1024);
+      glBufferData(GL_ARRAY_BUFFER, ui_capacity, nullptr, GL_DYNAMIC_DRAW);
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, ui.data());
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(ui.size()));
     glDisable(GL_BLEND);
     ui.clear();
@@ -614,6 +762,10 @@ bool Renderer::init(const RenderOptions& opt, const dynamics::WaveField& waves, 
   m.waves = &waves;
   const std::string common = kCommon;
   if ((m.sea_prog = program(common + kSeaVs, common + kSeaFs, error)) == 0) return false;
+  if ((m.carpet_prog = program(common + kCarpetVs, common + kSeaFs, error)) == 0) return false;
+  m.u_wave = glGetUniformLocation(m.carpet_prog, "u_wave");
+  m.u_nwave = glGetUniformLocation(m.carpet_prog, "u_nwave");
+  m.u_center = glGetUniformLocation(m.carpet_prog, "u_center");
   if ((m.sky_prog = program(common + kSkyVs, common + kSkyFs, error)) == 0) return false;
   if ((m.obj_prog = program(common + kObjVs, common + kObjFs, error)) == 0) return false;
   if ((m.ui_prog = program(k2dVs, k2dFs, error)) == 0) return false;
@@ -646,7 +798,7 @@ bool Renderer::init(const RenderOptions& opt, const dynamics::WaveField& waves, 
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex2d), nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(Vertex2d), reinterpret_cast<void*>(2 * sizeof(float)));
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(Vertex2d), reinterpret_cast<void*>(2 * sizeof(float)));  // NOLINT(performance-no-int-to-ptr): GL's buffer offset
   return true;
 }
 
@@ -724,28 +876,56 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     glStencilFunc(GL_ALWAYS, 2, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     st.triangles += ui.size() / 3;
-    flush_ui(w, h);
+    flush_ui(w, h, false);
   }
-  uniforms(sea_prog, eye, under, eye_depth);
+  // The short waves of the fragment shader's normals: 13 m and three shorter, spread about
+  // the mean direction of travel, deep-water dispersion; phases at the GL origin (the own
+  // ship's world position, GL x east, z south) and this frame's time, reduced in double.
+  std::array<float, 16> det{};
   {
-    const double state = waves != nullptr ? waves->config().state : 0;
     const double down = waves != nullptr ? (waves->config().wind_from_deg + 180.0) * kDeg : 0.0;
-    glUniform2f(glGetUniformLocation(sea_prog, "u_offset"), static_cast<float>(e0), static_cast<float>(-n0));
-    glUniform1f(glGetUniformLocation(sea_prog, "u_time"), static_cast<float>(std::fmod(in.t_s, 3600.0)));
-    glUniform1f(glGetUniformLocation(sea_prog, "u_detail"), static_cast<float>(state > 0 ? 0.03 + 0.012 * state : 0.0));
-    glUniform2f(glGetUniformLocation(sea_prog, "u_downwind"), static_cast<float>(std::sin(down)),
-                static_cast<float>(-std::cos(down)));
-    glUniform1f(glGetUniformLocation(sea_prog, "u_hs"), static_cast<float>(waves != nullptr ? waves->hs_m() : 0.0));
+    const double dx = std::sin(down), dz = -std::cos(down);
+    double lambda = 13.0;
+    for (int i = 0; i < 4; ++i) {
+      const double th = (i - 1.5) * 0.55, k = 2.0 * kPi / lambda, omega = std::sqrt(9.81 * k);
+      const double ux = dx * std::cos(th) - dz * std::sin(th), uz = dx * std::sin(th) + dz * std::cos(th);
+      const size_t u = 4 * static_cast<size_t>(i);
+      det[u] = static_cast<float>(k * ux);
+      det[u + 1] = static_cast<float>(k * uz);
+      det[u + 2] = static_cast<float>(std::remainder(k * (ux * e0 - uz * n0) - omega * in.t_s + i * 1.7, 2.0 * kPi));
+      det[u + 3] = static_cast<float>(lambda);
+      lambda *= 0.55;
+    }
   }
+  // The sea's shading parameters, the same in both sea programs (carpets and far ocean).
+  auto sea_params = [&](GLuint p) {
+    uniforms(p, eye, under, eye_depth);
+    const double state = waves != nullptr ? waves->config().state : 0;
+    glUniform1f(glGetUniformLocation(p, "u_detail"), static_cast<float>(state > 0 ? 0.03 + 0.012 * state : 0.0));
+    glUniform4fv(glGetUniformLocation(p, "u_det"), 4, det.data());
+    glUniform1f(glGetUniformLocation(p, "u_hs"), static_cast<float>(waves != nullptr ? waves->hs_m() : 0.0));
+  };
+  sea_params(carpet_prog);
   // Near pass: the carpet and the objects, with depth.
   glStencilFunc(GL_EQUAL, 1, 0x02);  // passes where bit 2 is clear; writes 1
   glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
   glEnable(GL_DEPTH_TEST);
   const Mat4 vp = proj * view;
-  update_carpet(n0, e0, in.t_s);
-  glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp.data());
-  carpet.draw();
-  st.triangles += carpet_tris;
+  // What the view can see of the sea plane, in azimuth: a ray at screen tangents (u, v)
+  // has the horizontal direction (u, cos p - v sin p) about the view's heading at pitch p;
+  // the widest is at a corner. A wedge's margin is a degree beyond its own span.
+  Sight sight;
+  sight.x = eye.x();
+  sight.z = eye.z();
+  sight.yaw = yaw;
+  {
+    const double tv = std::tan(fovy / 2), tu = tv * aspect;
+    const double den = std::cos(pitch) - tv * std::fabs(std::sin(pitch));
+    sight.half_az = den > 0.05 ? std::atan(tu / den) + kDeg : kPi;
+  }
+  glUniformMatrix4fv(glGetUniformLocation(carpet_prog, "u_vp"), 1, GL_FALSE, vp.data());
+  wave_uniforms(0.0, 0.0, n0, e0, in.t_s);
+  st.triangles += draw_polar(carpet, 0.0, 0.0, sight);
   // Carpets under the surfaced contacts wholly beyond the own carpet (nearer ones already
   // float on it); each fades to flat at its edge, where the far ocean takes over unseen.
   auto surfaced = [](const Contact& c) {
@@ -757,10 +937,14 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
       if (!surfaced(c) || d - opt.contact_carpet_radius_m < opt.carpet_radius_m ||
           d > opt.contact_carpet_max_range_m)
         continue;
-      update_polar(ccarpet, ccarpet_data, cring_r, opt.contact_carpet_segments, opt.contact_carpet_radius_m,
-                   opt.carpet_taper, cn, ce, n0, e0, in.t_s);
-      ccarpet.draw();
-      st.triangles += ccarpet_tris;
+      // Out of the view's azimuths as a whole (the eye is outside it: d > its radius).
+      const double az = std::atan2(ce - sight.x, cn + sight.z);
+      const double dist = std::hypot(ce - sight.x, cn + sight.z);
+      if (sight.half_az < kPi && dist > opt.contact_carpet_radius_m &&
+          std::fabs(std::remainder(az - yaw, 2.0 * kPi)) > sight.half_az + std::asin(opt.contact_carpet_radius_m / dist))
+        continue;
+      wave_uniforms(cn, ce, n0, e0, in.t_s);
+      st.triangles += draw_polar(ccarpet, cn, ce, sight);
       ++st.contact_carpets;
     }
   }
@@ -793,15 +977,20 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     draw_obj(mesh_of(c.type), model_of(p, n0, e0), colour_of(c.type), false);
   }
 
-  // Far ocean where the near pass drew nothing, rings back to front without depth.
+  // Far ocean where the near pass drew nothing, rings front to back without depth: the
+  // first ring to reach a pixel sets stencil bit 4 and no later ring shades it again.
   glDisable(GL_DEPTH_TEST);
-  glStencilFunc(GL_EQUAL, 4, 0x03);
-  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-  uniforms(sea_prog, eye, under, eye_depth);
+  glStencilFunc(GL_EQUAL, 0, 0x07);
+  glStencilMask(0x04);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+  sea_params(sea_prog);
   const Mat4 vp_far = proj_far * view;
   glUniformMatrix4fv(glGetUniformLocation(sea_prog, "u_vp"), 1, GL_FALSE, vp_far.data());
-  far.draw();
-  st.triangles += far_tris;
+  // Rings out to just past the horizon's distance sqrt(2 h R) (beyond, the earth hides the
+  // sea); from under water, all of them.
+  const double horizon_r = eye_up > 0.0 ? 1.05 * std::sqrt(2.0 * eye_up * kEarthRadiusM) + 100.0 : 1e30;
+  st.triangles += draw_polar(far, 0.0, 0.0, sight, horizon_r);
+  glStencilMask(0xFF);
   // The sky where nothing else is (above water; below, the fog colour it was cleared to).
   if (!under) {
     glStencilFunc(GL_EQUAL, 0, 0xFF);
@@ -811,7 +1000,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     const Mat4 inv = (proj * rot).inverse();
     uniforms(sky_prog, eye, under, eye_depth);
     glUniformMatrix4fv(glGetUniformLocation(sky_prog, "u_inv_rot_vp"), 1, GL_FALSE, inv.data());
-    glBindVertexArray(carpet.vao);
+    glBindVertexArray(carpet.mesh.vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     st.triangles += 1;
   }
