@@ -107,6 +107,50 @@ void check_coefficient_signs(Table& a, const dynamics::Coefficients& c) {
   cannot_act("K_uu_planes", c.K_uu_planes, sf.stern_planes || sf.bow_planes, "planes");
 }
 
+// Healey & Lienard's propeller-wake (epsilon) terms: nonzero ones need [propeller] C_t1
+// (an error at the first, naming the key); a term with delta_s on a boat without stern
+// planes can never act, nor C_t1 without wake terms (warnings).
+void check_wake_terms(Table& a, Table& root, const dynamics::VehicleParams& p) {
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  const dynamics::Coefficients& c = p.c;
+  const bool stern = dynamics::surfaces_of(c).stern_planes;
+  bool any = false;
+  for (const auto& w : dynamics::kWakeCoefficientInfo) {
+    const double v = c.*w.member;
+    if (v == 0.0) continue;
+    if (!any && !(p.wake_ct1 > 0.0)) {
+      a.error(w.name, "is " + num(v) +
+                          ", a propeller-wake (epsilon) term, but the file has no [propeller] "
+                          "C_t1 (the propeller's thrust loading at the self-propulsion point, "
+                          "Healey & Lienard's 0.008 L^2/2) that epsilon(n) needs; give it, or "
+                          "set every wake term to 0 (Brutzman's epsilon = 0)");
+    }
+    any = true;
+    const bool has_ds = w.name == "X_qdsn" || w.name == "X_wdsn" || w.name == "X_dsdsn" ||
+                        w.name == "Z_dsn" || w.name == "M_dsn";
+    if (has_ds && !stern) {
+      a.diagnostics().warning(a.file(), a.line_of(w.name), a.path(w.name),
+                              "is " + num(v) +
+                                  " but can never act: the vehicle has no stern planes "
+                                  "(Z_uu_delta_s, M_uu_delta_stern), and this wake term "
+                                  "multiplies delta_s; set it to 0 or give the surface");
+    }
+  }
+  if (!any && p.wake_ct1 > 0.0) {
+    auto t = root.table("propeller", false);
+    if (t) {
+      root.diagnostics().warning(t->file(), t->line_of("C_t1"), t->path("C_t1"),
+                                 "is " + num(p.wake_ct1) +
+                                     " but can never act: the file has no propeller-wake "
+                                     "(epsilon) term (X_qdsn ... M_dsn are all 0)");
+    }
+  }
+}
+
 }  // namespace
 
 bool looks_like_vehicle(const std::string& text) {
@@ -129,6 +173,12 @@ std::optional<VehicleFile> load_vehicle(Table root, Diagnostics& diag) {
     vf.origin = v->string("origin", std::string{});
     (void)v->string("notes", std::string{});
     v->finish();
+  }
+  // Healey & Lienard's propeller-wake factor (optional; read before [appendix], whose
+  // wake coefficients need it).
+  if (auto t = root.table("propeller", false)) {
+    p.wake_ct1 = t->quantity("C_t1", Dimension::kNone, 1e-6, 1e3, true);
+    t->finish();
   }
   auto a = root.table("appendix");
   if (a) {
@@ -181,10 +231,11 @@ std::optional<VehicleFile> load_vehicle(Table root, Diagnostics& diag) {
       if (is_zero_coefficient(ci.name) && v != 0.0) {
         a->error(ci.name,
                  "must be 0: Keel does not model this term (the _prop constants are \"no longer "
-                 "applicable\", the propeller-wake epsilon terms are \"no longer used\")");
+                 "applicable\")");
       }
     }
     check_coefficient_signs(*a, p.c);
+    check_wake_terms(*a, root, p);
     // Stations.
     if (auto s = root.table("stations")) {
       auto xx = s->quantities("xx", D::kLength, 2, dynamics::kMaxStations, -L, L, true);

@@ -2,7 +2,9 @@
 //
 // Schema: [vehicle] name, origin; [appendix] every value of the legacy UUVmodel.H file
 // under its legacy name, each `{ value, unit, source }`; [stations] xx, hh, bb (arrays);
-// [tanks], [actuators], [integrator] (Keel's additions). Every key is required, unknown
+// [tanks], [actuators], [integrator] (Keel's additions); optional [propeller] C_t1 (the
+// thrust loading epsilon(n) needs where the set has Healey & Lienard's propeller-wake
+// terms X_qdsn ... M_dsn; without it those must be 0). Every key is required, unknown
 // keys are refused, units must match the dimension, values must be finite and possible
 // (positive masses and lengths, increasing stations, coefficients the model does not
 // use equal to zero, m = Weight / g, ...). Each problem is one line

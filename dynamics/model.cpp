@@ -57,6 +57,8 @@ Model::Model(const VehicleParams& p) : p_(p), surf_(surfaces_of(p.c)) {
   l3_ = l2_ * L;
   l4_ = l3_ * L;
   l5_ = l4_ * L;
+  wake_ = has_wake_terms(p_.c) && p_.wake_ct1 > 0.0;
+  wake_d_ = wake_ ? std::sqrt(p_.wake_ct1 + 1.0) - 1.0 : 0.0;
 
   // Stations: trapezoidal weights over the (non-uniform) table.
   n_st_ = std::min(p_.stations.count, kMaxStations);
@@ -354,6 +356,19 @@ Vec6 Model::forces_at(const Vec6& nu, const Mat3& rot, double depth_m,
          thrust_per * (np * std::fabs(np) * p_.y_port_propeller_m +
                        ns * std::fabs(ns) * p_.y_stbd_propeller_m);
 
+  // Propeller-wake terms (Healey & Lienard, reference §2.5), each times epsilon(n), only
+  // for a set that has them (no shipped vehicle: Brutzman's epsilon = 0, and the forces
+  // are then exactly as without them). eu = epsilon u (wake_epsilon_u); Healey's u^2 is
+  // u|u| here, as in the other control terms (the same for u > 0).
+  if (wake_) {
+    const double eu = wake_epsilon_u(u, held.rpm);
+    const double eau = eu * std::fabs(u);  // epsilon u|u|
+    f[0] += l3_ * c.X_qdsn * eu * q * ds + l2_ * (c.X_wdsn * eu * w * ds + c.X_dsdsn * eau * ds * ds);
+    f[2] += l3_ * c.Z_qn * eu * q + l2_ * (c.Z_wn * eu * w + c.Z_dsn * eau * ds);
+    f[3] += l4_ * c.K_pn * eu * p;
+    f[4] += l4_ * c.M_qn * eu * q + l3_ * (c.M_wn * eu * w + c.M_dsn * eau * ds);
+  }
+
   // Rigid-body Coriolis and centripetal terms (the m[...] and inertia products of §2.3,
   // written as -[m w x v + m w x (w x r_G); m r_G x (w x v) + w x (I w)]).
   const Vec3 v1(u, v, w), w1(p, q, r);
@@ -371,6 +386,23 @@ Vec6 Model::forces_at(const Vec6& nu, const Mat3& rot, double depth_m,
   f.head<3>() += (weight_n_ - hs.buoyancy_n) * down;
   f.tail<3>() += r_g_.cross(weight_n_ * down) - hs.r_b_m.cross(hs.buoyancy_n * down);
   return f;
+}
+
+double Model::wake_epsilon_u(double u, double rpm) const noexcept {
+  if (!wake_) return 0.0;
+  const double ct1 = p_.wake_ct1;
+  const double sn = p_.speed_per_rpm_mps * rpm;  // the speed this shaft speed drives the boat at
+  const double sgn_n = rpm > 0.0 ? 1.0 : (rpm < 0.0 ? -1.0 : 0.0);
+  const double sgn_u = u < 0.0 ? -1.0 : 1.0;  // 1/sgn(u) = sgn(u)
+  if (u != 0.0 && std::fabs(sn) <= 1e3 * std::fabs(u)) {
+    const double eta = sn / u;
+    const double ct = ct1 * eta * std::fabs(eta);
+    const double eps = -1.0 + sgn_n * sgn_u * (std::sqrt(std::max(0.0, ct + 1.0)) - 1.0) / wake_d_;
+    return eps * u;
+  }
+  // |u| sqrt(C_t + 1) = sqrt(u^2 + u^2 C_t), u^2 C_t = sgn(u) C_t1 (s n)|s n|.
+  const double r = u * u + sgn_u * ct1 * sn * std::fabs(sn);
+  return -u + sgn_n * (std::sqrt(std::max(0.0, r)) - std::fabs(u)) / wake_d_;
 }
 
 Vec6 Model::forces(const State& s) const noexcept {

@@ -118,6 +118,19 @@ class Model {
   [[nodiscard]] Vec6 surface_damping(const Vec6& nu, const Mat3& r_ned_body, double depth_m) const noexcept;
   // Cross-flow drag alone (reference §2.4, consistent strip integral).
   [[nodiscard]] Vec6 cross_flow(const Vec6& nu) const noexcept;
+  // epsilon(n) u of Healey & Lienard's propeller-wake factor (VehicleParams::wake_ct1,
+  // reference §2.5) for surge `u_mps` and shaft speed `rpm`. Every wake term carries a
+  // factor u, and epsilon u stays finite as u -> 0 where epsilon does not: for
+  // |s n| <= 1000 |u| (|eta| <= 1000) it is the published epsilon times u, exactly 0 at
+  // the self-propulsion point s n = u; nearer u = 0 it is the same quantity written
+  // without the division, epsilon u = -u + sgn(n) (sqrt(u^2 + sgn(u) C_t1 (s n)|s n|) - |u|)
+  // / (sqrt(C_t1 + 1) - 1). sgn(0) = +1 for u (MSS's sign(u + 1e-10)), 0 for n. Where
+  // C_t < -1 (the shaft reversed hard against the flow, beyond actuator-disc theory) the
+  // published square root is of a negative number; it is taken as 0 there. 0 for a set
+  // without wake terms.
+  [[nodiscard]] double wake_epsilon_u(double u_mps, double rpm) const noexcept;
+  [[nodiscard]] bool wake_terms() const noexcept { return wake_; }
+
   // nu_dot = M^-1 forces (a real matrix-vector product).
   [[nodiscard]] Vec6 accelerations(const State& s) const noexcept { return m_inv_ * forces(s); }
 
@@ -150,6 +163,9 @@ class Model {
   Surfaces surf_;
   // Derived scaling.
   double l2_ = 0, l3_ = 0, l4_ = 0, l5_ = 0;  // rho/2 L^n
+  // Propeller-wake terms (has_wake_terms and C_t1 > 0), and sqrt(C_t1 + 1) - 1.
+  bool wake_ = false;
+  double wake_d_ = 0;
   // Station tables.
   size_t n_st_ = 0;
   std::array<double, kMaxStations> st_x_{}, st_w_{}, st_hh_{}, st_hb_{}, st_area_{};

@@ -43,11 +43,14 @@ namespace keel::dynamics {
   X(N_wp) X(N_wr) X(N_vw) X(N_rr) X(N_r)
 
 // Coefficients the model does not use and that must therefore be zero in a vehicle file:
-// the X/K/M/N_prop "constants" ("no longer applicable") and the propeller-wake epsilon
-// terms ("no longer used in new model"; Brutzman's epsilon() returns 0).
-#define KEEL_DYN_ZERO_COEFFICIENTS(X)                                                    \
-  X(X_prop) X(K_prop) X(M_prop) X(N_prop) X(X_qdsn) X(X_wdsn) X(X_dsdsn) X(Z_qn) X(Z_wn) \
-  X(Z_dsn) X(K_pn) X(M_qn) X(M_wn) X(M_dsn)
+// the X/K/M/N_prop "constants" ("no longer applicable").
+#define KEEL_DYN_ZERO_COEFFICIENTS(X) X(X_prop) X(K_prop) X(M_prop) X(N_prop)
+
+// Healey & Lienard's propeller-wake terms, each multiplied by epsilon(n) (reference
+// §2.5; "no longer used in new model" in both appendices, where they are 0 and Brutzman's
+// epsilon() returns 0). Nonzero ones need [propeller] C_t1 (VehicleParams::wake_ct1).
+#define KEEL_DYN_WAKE_COEFFICIENTS(X) \
+  X(X_qdsn) X(X_wdsn) X(X_dsdsn) X(Z_qn) X(Z_wn) X(Z_dsn) X(K_pn) X(M_qn) X(M_wn) X(M_dsn)
 
 // NOLINTBEGIN(readability-identifier-naming): names as in UUVmodel.H, for traceability.
 struct Coefficients {
@@ -86,7 +89,6 @@ struct CoefficientInfo {
 inline constexpr CoefficientInfo kCoefficientInfo[] = {
 #define KEEL_DYN_INFO(n) {#n, &Coefficients::n},
     KEEL_DYN_COEFFICIENTS(KEEL_DYN_INFO)
-#undef KEEL_DYN_INFO
 };
 inline constexpr size_t kCoefficientCount = sizeof(kCoefficientInfo) / sizeof(kCoefficientInfo[0]);
 
@@ -95,6 +97,19 @@ inline constexpr std::string_view kZeroCoefficients[] = {
     KEEL_DYN_ZERO_COEFFICIENTS(KEEL_DYN_ZNAME)
 #undef KEEL_DYN_ZNAME
 };
+
+inline constexpr CoefficientInfo kWakeCoefficientInfo[] = {
+    KEEL_DYN_WAKE_COEFFICIENTS(KEEL_DYN_INFO)
+};
+#undef KEEL_DYN_INFO
+
+// True when the set has any propeller-wake (epsilon) term.
+[[nodiscard]] constexpr bool has_wake_terms(const Coefficients& c) noexcept {
+  for (const auto& w : kWakeCoefficientInfo) {
+    if (c.*w.member != 0.0) return true;
+  }
+  return false;
+}
 
 // Hull cross-sections: stations along the body x axis (aft to fore), with the section
 // height h and breadth b (each section an ellipse h x b centred on the body x axis).
@@ -160,6 +175,15 @@ struct VehicleParams {
   double hull_height_m = 0.0;         // H (recorded; the station table defines the hull)
   double speed_per_rpm_mps = 0.0;
   double max_rpm = 0.0;
+  // Healey & Lienard's propeller-wake factor (reference §2.5), used only when the set has
+  // wake terms (has_wake_terms): C_t1, the propeller's thrust loading at the
+  // self-propulsion point ("0.008 L^2 / 2" for the NPS AUV II, L in m). With
+  // eta = s n / u (s = speed_per_rpm: eta = 1 where the shaft drives the boat at u),
+  // C_t = C_t1 eta|eta| and
+  //   epsilon = -1 + sgn(n)/sgn(u) (sqrt(C_t + 1) - 1) / (sqrt(C_t1 + 1) - 1),
+  // 0 at the self-propulsion point. 0 here: no wake terms (the loader refuses wake
+  // coefficients without a C_t1 > 0).
+  double wake_ct1 = 0.0;
   Coefficients c;
   Stations stations;
   Tanks tanks;

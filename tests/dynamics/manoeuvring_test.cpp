@@ -42,6 +42,25 @@ void orders_at(double t, const dynamics::VehicleParams& p, dynamics::Orders& o) 
   o.fairwater_planes_rad = t < 60 ? -3 * kDeg : (t < 500 ? 5 * kDeg : 0.0);
 }
 
+// Healey & Lienard's propeller-wake terms of the NPS AUV II (1993, as in MSS npsauv.m:
+// X_qdsn ... M_dsn, C_t1 = 0.008 L^2/2 with L = 5.3 m), put on SUBOFF for the tests: no
+// shipped vehicle has them.
+dynamics::VehicleParams with_wake_terms(dynamics::VehicleParams p) {
+  auto& c = p.c;
+  c.X_qdsn = 2.0e-3;
+  c.X_wdsn = 3.5e-3;
+  c.X_dsdsn = -1.6e-3;
+  c.Z_qn = -2.9e-3;
+  c.Z_wn = -5.1e-3;
+  c.Z_dsn = -1.0e-2;
+  c.K_pn = -5.7e-4;
+  c.M_qn = -1.6e-3;
+  c.M_wn = -2.9e-3;
+  c.M_dsn = -5.2e-3;
+  p.wake_ct1 = 0.008 * 5.3 * 5.3 / 2.0;
+  return p;
+}
+
 struct Worst {
   double diff = 0;
   const char* field = "";
@@ -85,6 +104,8 @@ TEST(ManoeuvringSymmetry, MirroredOrdersGiveMirroredTrajectoriesForTenMinutes) {
   c.X_ur_delta_rudder = 0.004;
   c.X_uv_delta_rudder = 0.003;
   cases.emplace_back("suboff.toml with M_rr, Z_rr, X_vr ... set", full);
+  cases.emplace_back("suboff.toml with Healey's wake terms",
+                     with_wake_terms(vehicle("config/vehicles/suboff.toml")));
   for (const auto& [name, p] : cases) {
     const char* path = name.c_str();
     CHECK_TEXT(symmetric(p), path);
@@ -250,4 +271,141 @@ TEST(ManoeuvringActuators, LaggedSurfaceTrailsASlewRampByItsTimeConstant) {
   DOUBLES_EQUAL(rate * 3.0, sim.state.stern_planes_servo_rad, 1e-9);
   const double lagged = sim.state.stern_planes_servo_rad - sim.state.stern_planes_rad;
   DOUBLES_EQUAL(rate * 0.5, lagged, rate * 0.05);
+}
+
+TEST_GROUP(ManoeuvringWake){};
+
+namespace {
+
+// The wake terms of reference §2.5 for epsilon `eps`, written out term by term.
+dynamics::Vec6 wake_terms(const dynamics::VehicleParams& p, const dynamics::State& st, double eps) {
+  const auto& c = p.c;
+  const double l = p.length_m, r2 = 0.5 * p.rho_kgpm3 * l * l, r3 = r2 * l, r4 = r3 * l;
+  const double u = st.nu[0], w = st.nu[2], pp = st.nu[3], q = st.nu[4], ds = st.stern_planes_rad;
+  const double uu = u * std::fabs(u);
+  dynamics::Vec6 f = dynamics::Vec6::Zero();
+  f[0] = r3 * c.X_qdsn * u * q * ds * eps + r2 * (c.X_wdsn * u * w * ds + c.X_dsdsn * uu * ds * ds) * eps;
+  f[2] = r3 * c.Z_qn * u * q * eps + r2 * (c.Z_wn * u * w + c.Z_dsn * uu * ds) * eps;
+  f[3] = r4 * c.K_pn * u * pp * eps;
+  f[4] = r4 * c.M_qn * u * q * eps + r3 * (c.M_wn * u * w + c.M_dsn * uu * ds) * eps;
+  return f;
+}
+
+// Healey & Lienard's epsilon for eta = s n / u.
+double healey_epsilon(double ct1, double eta, double sgn_n, double sgn_u) {
+  const double ct = ct1 * eta * std::fabs(eta);
+  return -1.0 + sgn_n / sgn_u * (std::sqrt(ct + 1.0) - 1.0) / (std::sqrt(ct1 + 1.0) - 1.0);
+}
+
+dynamics::State wake_state(double u, double rpm) {
+  dynamics::State s;
+  s.pos_ned_m = {0, 0, 60};
+  s.nu << u, 0.05, 0.12, 0.02, -0.03, 0.04;
+  s.rpm = rpm;
+  s.stern_planes_rad = 0.15;
+  s.rudder_rad = -0.1;
+  return s;
+}
+
+}  // namespace
+
+// At the self-propulsion point (s n = u, eta = 1) epsilon is 0: with the wake terms set,
+// the forces are Brutzman's bit for bit. No shipped vehicle has wake terms.
+TEST(ManoeuvringWake, SelfPropulsionPointGivesEpsilonZeroAndBrutzmansForcesBitForBit) {
+  for (const char* path : kShipped) CHECK_TEXT(!dynamics::Model(vehicle(path)).wake_terms(), path);
+  const auto p0 = vehicle("config/vehicles/suboff.toml");
+  const auto pw = with_wake_terms(p0);
+  const dynamics::Model m0(p0), mw(pw);
+  CHECK(mw.wake_terms());
+  for (double frac : {0.3, 0.75, 1.0}) {
+    const double rpm = frac * p0.max_rpm;
+    const double u = p0.speed_per_rpm_mps * rpm;
+    CHECK_EQUAL(0.0, mw.wake_epsilon_u(u, rpm));
+    const auto s = wake_state(u, rpm);
+    const auto f0 = m0.forces(s), fw = mw.forces(s);
+    for (int k = 0; k < 6; ++k) CHECK_EQUAL(std::bit_cast<uint64_t>(f0[k]), std::bit_cast<uint64_t>(fw[k]));
+  }
+}
+
+// Off the self-propulsion point the wake terms add exactly Healey's epsilon times each
+// term: doubled shaft speed (eta = 2), half (eta = 1/2), stopped (epsilon = -1), and
+// going astern with the shaft ahead (eta = -1).
+TEST(ManoeuvringWake, ShaftSpeedScalesTheWakeTermsAsHealeysFormula) {
+  const auto p0 = vehicle("config/vehicles/suboff.toml");
+  const auto pw = with_wake_terms(p0);
+  const dynamics::Model m0(p0), mw(pw);
+  const double n0 = 0.75 * p0.max_rpm, u0 = p0.speed_per_rpm_mps * n0;
+  struct Case {
+    const char* what;
+    double u, rpm, eps;
+  };
+  const double ct1 = pw.wake_ct1;
+  const Case cases[] = {
+      {"shaft doubled, eta 2", u0, 2 * n0, healey_epsilon(ct1, 2.0, 1, 1)},
+      {"shaft halved, eta 1/2", u0, 0.5 * n0, healey_epsilon(ct1, 0.5, 1, 1)},
+      {"shaft stopped", u0, 0.0, -1.0},
+      {"astern, shaft ahead, eta -1", -u0, n0, healey_epsilon(ct1, -1.0, 1, -1)},
+      {"astern, shaft astern, eta 1", -u0, -n0, 0.0},
+  };
+  // Written out for eta = 2: C_t = 4 C_t1, epsilon = (sqrt(4 C_t1 + 1) - 1)/(sqrt(C_t1 + 1) - 1) - 1.
+  DOUBLES_EQUAL((std::sqrt(4 * ct1 + 1) - 1) / (std::sqrt(ct1 + 1) - 1) - 1, cases[0].eps, 1e-15);
+  CHECK(cases[0].eps > 2.5 && cases[0].eps < 3.0);  // 2.73 for C_t1 = 0.112
+  for (const auto& k : cases) {
+    const auto s = wake_state(k.u, k.rpm);
+    const dynamics::Vec6 got = mw.forces(s) - m0.forces(s);
+    const dynamics::Vec6 want = wake_terms(pw, s, k.eps);
+    std::printf("\n  %-30s epsilon %+.6f: Z wake %+.6g N (want %+.6g), M wake %+.6g N m (want %+.6g)", k.what, k.eps,
+                got[2], want[2], got[4], want[4]);
+    CHECK_TEXT(want.norm() > 1.0 || k.eps == 0.0, k.what);  // the case exercises the terms
+    for (int i = 0; i < 6; ++i) {
+      DOUBLES_EQUAL(want[i], got[i], 1e-9 * (std::fabs(m0.forces(s)[i]) + std::fabs(want[i])) + 1e-9);
+    }
+  }
+  // The stern-plane (fin) force alone: rho/2 L^2 Z_dsn u^2 delta_s epsilon, with q = w = 0.
+  auto s = wake_state(u0, 2 * n0);
+  s.nu << u0, 0, 0, 0, 0, 0;
+  const double fin = 0.5 * pw.rho_kgpm3 * pw.length_m * pw.length_m * pw.c.Z_dsn * u0 * u0 * 0.15 * cases[0].eps;
+  DOUBLES_EQUAL(fin, mw.forces(s)[2] - m0.forces(s)[2], 1e-9 * std::fabs(fin));
+}
+
+// epsilon u is finite where epsilon is not (u -> 0), and continuous where the model
+// switches from the published form to the one without the division (|eta| = 1000).
+TEST(ManoeuvringWake, EpsilonTimesSurgeIsFiniteAtRestAndContinuous) {
+  const auto pw = with_wake_terms(vehicle("config/vehicles/suboff.toml"));
+  const dynamics::Model mw(pw);
+  const double n = 0.5 * pw.max_rpm, sn = pw.speed_per_rpm_mps * n;
+  const double d = std::sqrt(pw.wake_ct1 + 1) - 1;
+  // At rest with the shaft turning: sgn(n) sqrt(C_t1) |s n| / D (the limit u -> 0+).
+  DOUBLES_EQUAL(std::sqrt(pw.wake_ct1) * sn / d, mw.wake_epsilon_u(0.0, n), 1e-12 * sn / d);
+  CHECK_EQUAL(0.0, mw.wake_epsilon_u(0.0, 0.0));
+  CHECK(std::isfinite(mw.wake_epsilon_u(1e-300, n)));
+  CHECK(std::isfinite(mw.wake_epsilon_u(-1e-300, -n)));
+  for (double sign : {1.0, -1.0}) {  // ahead, and astern with the shaft astern
+    const double at = sign * sn / 1e3;  // eta = 1000: the published form
+    const double a = mw.wake_epsilon_u(at, sign * n), b = mw.wake_epsilon_u(at * (1 - 1e-12), sign * n);
+    DOUBLES_EQUAL(a, b, 1e-9 * std::fabs(a) + 1e-15);
+    // ... and both equal the published epsilon times u there.
+    DOUBLES_EQUAL(healey_epsilon(pw.wake_ct1, 1e3, sign, sign) * at, a, 1e-12 * std::fabs(a));
+  }
+  // The shaft reversed hard against the flow (C_t < -1): finite, the root taken as 0.
+  CHECK(std::isfinite(mw.wake_epsilon_u(0.01 * sn, -n)));
+}
+
+// A boat with wake terms runs deterministically, and they change its motion.
+TEST(ManoeuvringWake, WakeTermsRunDeterministicallyAndAct) {
+  const auto p0 = vehicle("config/vehicles/suboff.toml");
+  const auto pw = with_wake_terms(p0);
+  Sim a(pw), b(pw), c(p0);
+  for (Sim* s : {&a, &b, &c}) {
+    s->state.pos_ned_m = {0, 0, 50};
+    s->state.nu[0] = 0.5 * p0.max_rpm * p0.speed_per_rpm_mps;
+    s->state.rpm = 0.5 * p0.max_rpm;
+    s->run(300, 10, [&p0](Sim& x) { orders_at(x.t_s, p0, x.orders); });
+  }
+  CHECK_EQUAL(0, a.faults + b.faults + c.faults);
+  CHECK(a.state.pos_ned_m == b.state.pos_ned_m && a.state.nu == b.state.nu);
+  CHECK(a.state.pos_ned_m.allFinite());
+  const double dz = std::fabs(a.state.pos_ned_m.z() - c.state.pos_ned_m.z());
+  std::printf("\n  wake terms change the depth after 300 s by %.3f m", dz);
+  CHECK(dz > 0.01);
 }

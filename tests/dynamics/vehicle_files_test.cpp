@@ -323,3 +323,76 @@ TEST(VehicleSignRules, CoefficientThatCanNeverActIsWarnedNamingTheKey) {
     CHECK_EQUAL(0u, d.warnings().size());
   }
 }
+
+TEST_GROUP(VehicleWakeTerms){};
+
+// Healey & Lienard's propeller-wake (epsilon) terms load with [propeller] C_t1; without it,
+// or with a bad C_t1, the file is refused naming file:line and key.
+TEST(VehicleWakeTerms, WakeTermsNeedAValidCt1NamingTheLine) {
+  const std::string base = file_text("config/vehicles/suboff.toml");
+  const std::string from = "Z_qn = { value = 0.0,";
+  std::string e = load_error(base, from, "Z_qn = { value = -0.0029,");
+  size_t line = 1;
+  for (size_t i = 0; i < base.find(from); ++i) line += base[i] == '\n' ? 1u : 0u;
+  check_contains(e, "v.toml:" + std::to_string(line) +
+                        ": appendix.Z_qn: is -0.0029, a propeller-wake (epsilon) term, but the file has no "
+                        "[propeller] C_t1");
+  std::string text = base;
+  text.replace(text.find(from), from.size(), "Z_qn = { value = -0.0029,");
+  const std::string good = "\n[propeller]\nC_t1 = { value = 0.11236, unit = \"1\", source = \"test\" }\n";
+  auto vf = load_ok(text + good, "v.toml");
+  DOUBLES_EQUAL(0.11236, vf.params.wake_ct1, 0.0);
+  DOUBLES_EQUAL(-0.0029, vf.params.c.Z_qn, 0.0);
+  CHECK(dynamics::has_wake_terms(vf.params.c));
+  // Bad values of C_t1: 0 (epsilon divides by sqrt(C_t1 + 1) - 1), negative, not finite,
+  // with a unit, missing.
+  const std::string wake = text + good;
+  size_t ct_line = 1;
+  for (size_t i = 0; i < wake.find("C_t1 ="); ++i) ct_line += wake[i] == '\n' ? 1u : 0u;
+  for (const char* bad : {"value = 0.0,", "value = -0.1,", "value = nan,", "value = 1e9,"}) {
+    e = load_error(wake, "value = 0.11236,", bad);
+    check_contains(e, "v.toml:" + std::to_string(ct_line) + ": propeller.C_t1:");
+  }
+  e = load_error(wake, "unit = \"1\", source = \"test\"", "unit = \"m\", source = \"test\"");
+  check_contains(e, "propeller.C_t1: wrong unit");
+  e = load_error(wake, "C_t1 = {", "Ct1 = {");
+  check_contains(e, "propeller.Ct1: unknown key");
+  check_contains(e, "propeller.C_t1: missing");
+}
+
+// C_t1 without wake terms, and a wake term with delta_s on a boat without stern planes,
+// can never act: warnings naming the key.
+TEST(VehicleWakeTerms, WakeSettingsThatCanNeverActAreWarned) {
+  const std::string base = file_text("config/vehicles/suboff.toml");
+  config::Diagnostics diag;
+  CHECK(config::load_vehicle(base + "\n[propeller]\nC_t1 = { value = 0.1, unit = \"1\", source = \"t\" }\n",
+                             "v.toml", diag)
+            .has_value());
+  CHECK_EQUAL(1u, diag.warnings().size());
+  if (!diag.warnings().empty()) check_contains(diag.warnings()[0], "propeller.C_t1: warning: is 0.1 but can never act");
+  // No stern planes (Z_uu_delta_s and M_uu_delta_stern 0): Z_dsn multiplies delta_s.
+  std::string text = base;
+  for (auto [from, to] : {std::pair<std::string, std::string>{"Z_dsn = { value = 0.0,", "Z_dsn = { value = -0.01,"},
+                          {"Z_wn = { value = 0.0,", "Z_wn = { value = -0.005,"}}) {
+    const size_t at = text.find(from);
+    CHECK(at != std::string::npos);
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  const std::regex zs("Z_uu_delta_s = \\{ value = [^,]+,");
+  const std::regex ms("M_uu_delta_stern = \\{ value = [^,]+,");
+  text = std::regex_replace(std::regex_replace(text, zs, "Z_uu_delta_s = { value = 0.0,"), ms,
+                            "M_uu_delta_stern = { value = 0.0,");
+  config::Diagnostics d2;
+  CHECK_TEXT(config::load_vehicle(text + "\n[propeller]\nC_t1 = { value = 0.1, unit = \"1\", source = \"t\" }\n",
+                             "v.toml", d2)
+                 .has_value(),
+             d2.text().c_str());
+  bool named = false;
+  for (const auto& w : d2.warnings()) {
+    named = named || w.find("appendix.Z_dsn: warning: is -0.01 but can never act: the vehicle has no stern planes") !=
+                         std::string::npos;
+    CHECK(w.find("Z_wn") == std::string::npos);  // Z_wn has no delta_s: it acts
+  }
+  if (!named) std::printf("\n%s\n", d2.text().c_str());
+  CHECK(named);
+}
