@@ -227,24 +227,6 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     t->kernel_->add_component(t->vehicle_.get());
   }
   t->kernel_->add_component(t->can_out_.get());
-  // DDS (live only; replays read ControlInput from the log): created here so a failure is
-  // a configuration error; its I/O threads start at freeze.
-  if (opt.mode == Mode::kLive && cfg.dds.enabled) {
-    net::dds::Feeds feeds;
-    feeds.kernel = t->kernel_.get();
-    feeds.io_alarms = &t->io_alarms_;
-    feeds.ownship = &t->ownship_;
-    feeds.master = t->crew_->add_master_reader();
-    if (t->dis_ != nullptr) feeds.remotes = &t->dis_->remote_entities();
-    std::string err;
-    t->dds_ = net::dds::Bridge::create(cfg.dds, feeds, cfg.kernel.rate_hz, err);
-    if (!t->dds_) {
-      diag.error("[dds]", 0, "", err + " (disable with keel run --no-dds)");
-      return nullptr;
-    }
-    t->kernel_->add_source(t->dds_.get());
-  }
-
   // Sensors: after the vehicle and DIS in the step phase (own ship and contacts of this
   // tick); the crew copies their readout into the master state in emit.
   if (t->dis_ != nullptr) t->contacts_ = std::make_unique<net::dis::DisContacts>(t->dis_->remote_entities(), origin);
@@ -266,6 +248,28 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     t->weapons_ = w.get();
     t->crew_->set_weapons_readout(&w->readout());
     t->components_.push_back(std::move(w));
+  }
+
+  // DDS (live only; replays read ControlInput from the log): created here so a failure is
+  // a configuration error; its I/O threads start at freeze. After the sensors (their
+  // waterfall ring); its source drains after every other, as before.
+  if (opt.mode == Mode::kLive && cfg.dds.enabled) {
+    net::dds::Feeds feeds;
+    feeds.kernel = t->kernel_.get();
+    feeds.io_alarms = &t->io_alarms_;
+    feeds.ownship = &t->ownship_;
+    feeds.master = t->crew_->add_master_reader();
+    if (t->dis_ != nullptr) feeds.remotes = &t->dis_->remote_entities();
+    // Sonar waterfall rows (after the sensors exist; the sensors push them in step).
+    if (t->sensors_ != nullptr && cfg.sensors.config.sonar.present) feeds.waterfall = t->sensors_->add_waterfall_reader();
+    feeds.own_id = cfg.dis.id;
+    std::string err;
+    t->dds_ = net::dds::Bridge::create(cfg.dds, feeds, cfg.kernel.rate_hz, err);
+    if (!t->dds_) {
+      diag.error("[dds]", 0, "", err + " (disable with keel run --no-dds)");
+      return nullptr;
+    }
+    t->kernel_->add_source(t->dds_.get());
   }
 
   // Components, in tick order.

@@ -22,7 +22,8 @@ SensorsComponent::SensorsComponent(const SensorsConfig& cfg, const ControlState&
       periscope_(cfg_, waves),
       sonar_(cfg_, waves.config().state),
       trackers_(std::make_unique<TrackerTable>()),
-      rng_(cfg.environment.seed) {
+      rng_(cfg.environment.seed),
+      waterfall_rng_(cfg.environment.seed ^ kWaterfallSeedSalt) {
   for (size_t i = 1; i < kSightCount; ++i) sight_reason_[i] = rej_.reason(kSightReasons[i]);
   r_no_solution_ = rej_.reason("tma.no_solution");
   r_trackers_full_ = rej_.reason("sensors.trackers_full");
@@ -83,7 +84,10 @@ void SensorsComponent::step(const TickContext& ctx) noexcept {
     trackers_full_seen_ = trackers_->full();
     rej_.count(r_trackers_full_, ctx.tick, 0, "every tracker taken");
   }
-  if (ring_count_ > 0 && sonar_.waterfall(cl, own_, t_ns, rng_, row_)) {
+  // Rows every interval whether or not a display reads them, from their own error stream:
+  // the simulation (its hash, the bearings' errors) is the same with DDS attached or not,
+  // so a live run with a display replays to the same state.
+  if (sonar_.waterfall(cl, own_, t_ns, waterfall_rng_, row_)) {
     for (size_t i = 0; i < ring_count_; ++i) rings_[i]->push(row_);
   }
 
@@ -198,6 +202,7 @@ void SensorsComponent::hash_state(StateHasher& h) const noexcept {
   sonar_.hash_state(h);
   trackers_->hash_state(h);
   rng_.hash_state(h);
+  waterfall_rng_.hash_state(h);
   h.f64(last_mark_ctl_);
   h.f64(last_send_ctl_);
   h.u64(marks_);

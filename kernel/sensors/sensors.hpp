@@ -17,13 +17,15 @@
 // Outputs:
 //  - readout(): SensorReadout for the master state (crew copies it in emit).
 //  - trackers(), solution(), sent_solution() (fire control's target solution input).
-//  - waterfall rows into a LatestRing for the DDS bridge (add_waterfall_reader()).
+//  - waterfall rows (sonar.hpp: kWaterfallBins levels every waterfall_interval_s, computed
+//    whether or not anyone reads them, with their own error stream) into a LatestRing per
+//    reader (add_waterfall_reader(), configure phase; the DDS bridge's dds-pub pops it).
 //  - Refusals, counted by reason (Rejections): a mark that cannot be made
 //    (periscope.mast_not_raised, .head_under, .outside_fov, .hidden_by_sea,
 //    .beyond_horizon, .beyond_visibility; subject: the contact's entity number or 0), a
 //    solution sent without a converged one (tma.no_solution), a contact with every tracker
 //    taken (sensors.trackers_full).
-// State hash: mast and optics, the error generator, every observation (a running digest),
+// State hash: mast and optics, the error generators, every observation (a running digest),
 // counts, the current and the sent solution.
 // Run phase: no allocation, no blocking, no exceptions, no text.
 #pragma once
@@ -53,6 +55,8 @@ using WaterfallRing = LatestRing<WaterfallRow, 8>;
 class SensorsComponent final : public Component {
  public:
   static constexpr size_t kMaxWaterfallReaders = 2;
+  // The waterfall's error stream: the sensors seed with these bits flipped ("WATERFAL").
+  static constexpr uint64_t kWaterfallSeedSalt = 0x5741'5445'5246'414CULL;
   // Configure phase. `contacts` may be null (no DIS: nothing to see); `waves` is the run's
   // sea (dynamics/waves.hpp; a calm WaveField when [sea] state = 0) and must outlive this.
   SensorsComponent(const SensorsConfig& cfg, const ControlState& controls, const OwnShip& own,
@@ -93,6 +97,7 @@ class SensorsComponent final : public Component {
   Sonar sonar_;
   std::unique_ptr<TrackerTable> trackers_;
   Rng rng_;
+  Rng waterfall_rng_;  // the waterfall rows' noise only (never the observations' errors)
   std::array<ReasonId, kSightCount> sight_reason_{};
   ReasonId r_no_solution_ = 0, r_trackers_full_ = 0;
   double last_mark_ctl_ = 0, last_send_ctl_ = 0;

@@ -99,10 +99,14 @@ bool Sonar::step(const kernel::ContactList& contacts, const OwnShip& own, int64_
 bool Sonar::waterfall(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng,
                       WaterfallRow& row) noexcept {
   if (!s_.present || t_ns < next_row_ns_) return false;
-  next_row_ns_ = t_ns + interval_ns(s_.waterfall_interval_s);
+  // Due times on the interval's own grid (not this tick + interval), so the row rate is the
+  // configured one whatever the tick rate; after a gap (late start), the next row one
+  // interval on, never a burst.
+  const int64_t iv = interval_ns(s_.waterfall_interval_s);
+  next_row_ns_ = next_row_ns_ + iv > t_ns ? next_row_ns_ + iv : t_ns + iv;
   const double floor_db = noise_db(own.speed_mps) - s_.directivity_index_db;
   struct Src {
-    double bearing_rad, level_db;
+    double bearing_rad, power;  // received level as a power ratio, 10^(RL / 10)
   };
   std::array<Src, kWaterfallSources> src{};
   size_t ns = 0;
@@ -115,22 +119,33 @@ bool Sonar::waterfall(const kernel::ContactList& contacts, const OwnShip& own, i
     const SonarTerms st = terms(c, own);
     const double rl = st.source_level_db - st.transmission_loss_db;
     if (rl < floor_db - 20.0) continue;
-    src[ns++] = {std::atan2(de, dn), rl};
+    src[ns++] = {std::atan2(de, dn), std::pow(10.0, rl / 10.0)};
   }
   row.seq = ++rows_;
   row.t_sample_ns = t_ns;
+  row.interval_s = static_cast<float>(s_.waterfall_interval_s);
+  row.beamwidth_deg = static_cast<float>(s_.beamwidth_rad * 180.0 / kPi);
   row.own_heading_deg = static_cast<float>(wrap_2pi(own.heading_rad) * 180.0 / kPi);
   row.noise_db = static_cast<float>(floor_db);
   const double sigma_beam = std::max(1e-3, s_.beamwidth_rad / 2.355);  // FWHM -> sigma
-  for (size_t b = 0; b < kWaterfallBins; ++b) {
-    const double centre = (static_cast<double>(b) + 0.5) * 2.0 * kPi / static_cast<double>(kWaterfallBins);
-    double p = std::pow(10.0, (floor_db + rng.normal()) / 10.0);
-    for (size_t k = 0; k < ns; ++k) {
+  std::array<double, kWaterfallBins> p;  // power ratio per bin: the noise, then each source
+  for (size_t b = 0; b < kWaterfallBins; ++b) p[b] = std::pow(10.0, (floor_db + rng.normal()) / 10.0);
+  // A source reaches the bins within 6 sigma of its bearing (one bin of margin): only those
+  // are visited (bins x sources was the cost of a row with many contacts).
+  constexpr double kBinRad = 2.0 * kPi / static_cast<double>(kWaterfallBins);
+  const size_t reach = static_cast<size_t>(std::ceil(6.0 * sigma_beam / kBinRad)) + 1;
+  const size_t span = std::min(kWaterfallBins, 2 * reach + 1);
+  for (size_t k = 0; k < ns; ++k) {
+    const size_t at = static_cast<size_t>(wrap_2pi(src[k].bearing_rad) / kBinRad) % kWaterfallBins;
+    const size_t first = span == kWaterfallBins ? 0 : at + kWaterfallBins - reach;
+    for (size_t j = 0; j < span; ++j) {
+      const size_t b = (first + j) % kWaterfallBins;
+      const double centre = (static_cast<double>(b) + 0.5) * 2.0 * kPi / static_cast<double>(kWaterfallBins);
       const double d = wrap_pi(centre - src[k].bearing_rad) / sigma_beam;
-      if (std::fabs(d) < 6.0) p += std::pow(10.0, src[k].level_db / 10.0) * std::exp(-0.5 * d * d);
+      if (std::fabs(d) < 6.0) p[b] += src[k].power * std::exp(-0.5 * d * d);
     }
-    row.level_db[b] = static_cast<float>(10.0 * std::log10(p));
   }
+  for (size_t b = 0; b < kWaterfallBins; ++b) row.level_db[b] = static_cast<float>(10.0 * std::log10(p[b]));
   return true;
 }
 

@@ -11,11 +11,14 @@
 // plus N(0, sigma), sigma = max(sigma_min, sigma_threshold 10^(-SE/20)) (the error shrinks
 // with the signal amplitude). The first detection opens the contact's tracker.
 //
-// Waterfall: every waterfall_interval_s a row of kWaterfallBins levels (dB re 1 uPa) over
+// Waterfall: every waterfall_interval_s (due times on that grid: the tick at or after each
+// multiple, so the mean rate is exact at any tick rate, each row within one tick) a row of kWaterfallBins levels (dB re 1 uPa) over
 // true bearing 0..360 deg: the noise seen by one beam (NL - DI) with 1 dB of fluctuation,
 // plus each contact's received level SL - TL through a Gaussian beam of beamwidth_rad.
 // Budget: one pass over the contact list per interval (log10 and atan2 per contact), plus
-// kWaterfallBins x (contacts within 20 dB of the noise, at most kWaterfallSources) per row.
+// kWaterfallBins pow and log10 per row and, per contact within 20 dB of the noise (at most
+// kWaterfallSources), the bins within 6 beam sigmas of it (21 of 180 at the shipped 8 deg).
+// Measured (make bench, BM_SonarWaterfallRowAndHandOff): see kernel/sensors/README.md.
 #pragma once
 
 #include <array>
@@ -33,9 +36,14 @@ namespace keel::kernel::sensors {
 inline constexpr size_t kWaterfallBins = 180;  // 2 degree bins, true bearing
 inline constexpr size_t kWaterfallSources = 32;
 
+inline constexpr double kWaterfallBinWidthDeg = 360.0 / static_cast<double>(kWaterfallBins);
+
+// One row; bin b covers true bearings [b, b + 1) x kWaterfallBinWidthDeg.
 struct WaterfallRow {
-  uint64_t seq = 0;
+  uint64_t seq = 0;  // 1, 2, ... since start
   int64_t t_sample_ns = 0;
+  float interval_s = 0;     // waterfall_interval_s (the row rate)
+  float beamwidth_deg = 0;  // beamwidth_rad (each bin's beam, -3 dB width)
   float own_heading_deg = 0;
   float noise_db = 0;  // NL - DI of this row
   std::array<float, kWaterfallBins> level_db{};

@@ -70,6 +70,8 @@ struct Bridge::Impl {
   // dds-pub scratch.
   kernel::crew::MasterState master_scratch{};
   MasterStateMsg master_msg{};
+  kernel::sensors::WaterfallRow waterfall_scratch{};
+  SonarWaterfallMsg waterfall_msg{};
   // Kernel-thread scratch (no stack-size surprises in the RT thread).
   VehicleStateMsg vs_scratch{};
   KernelHealthMsg health_scratch{};
@@ -92,7 +94,7 @@ struct Bridge::Impl {
 
   [[nodiscard]] uint64_t ring_dropped_total() const noexcept {
     return vehicle_ring.dropped() + (feeds.master ? feeds.master->dropped() : 0) +
-           remote_ring.dropped() + health_ring.dropped();
+           remote_ring.dropped() + health_ring.dropped() + (feeds.waterfall ? feeds.waterfall->dropped() : 0);
   }
   [[nodiscard]] uint64_t written_total() const noexcept {
     uint64_t n = 0;
@@ -133,6 +135,12 @@ struct Bridge::Impl {
       fill_remote_entity(rr, remote_msg);
       count_write(Topic::kRemoteEntities, dds_write(writers[idx(Topic::kRemoteEntities)], &remote_msg));
       remote_seen[key_of(rr.site, rr.application, rr.entity)] = rr.pass;
+    }
+    if (feeds.waterfall != nullptr) {
+      while (feeds.waterfall->pop(waterfall_scratch)) {
+        fill_sonar_waterfall(waterfall_scratch, feeds.own_id, waterfall_msg);
+        count_write(Topic::kSonarWaterfall, dds_write(writers[idx(Topic::kSonarWaterfall)], &waterfall_msg));
+      }
     }
     KernelHealthMsg kh;
     while (health_ring.pop(kh)) count_write(Topic::kHealth, dds_write(writers[idx(Topic::kHealth)], &kh));
@@ -217,6 +225,10 @@ std::unique_ptr<Bridge> Bridge::create(const DdsConfig& cfg, const Feeds& feeds,
                         Topic::kHealth}) {
     impl->writers[idx(t)] = impl->pp->writer(t, error);
     if (impl->writers[idx(t)] == 0) return nullptr;
+  }
+  if (feeds.waterfall != nullptr) {
+    impl->writers[idx(Topic::kSonarWaterfall)] = impl->pp->writer(Topic::kSonarWaterfall, error);
+    if (impl->writers[idx(Topic::kSonarWaterfall)] == 0) return nullptr;
   }
   impl->control_reader = impl->pp->reader(Topic::kControlInput, error);
   if (impl->control_reader == 0) return nullptr;
@@ -340,6 +352,10 @@ BridgeStats Bridge::stats() const noexcept {
   }
   s.ring_dropped[idx(Topic::kRemoteEntities)] = m.remote_ring.dropped();
   s.ring_dropped[idx(Topic::kHealth)] = m.health_ring.dropped();
+  if (m.feeds.waterfall != nullptr) {
+    s.handed_off[idx(Topic::kSonarWaterfall)] = m.feeds.waterfall->pushed();
+    s.ring_dropped[idx(Topic::kSonarWaterfall)] = m.feeds.waterfall->dropped();
+  }
   s.write_errors = m.write_errors.load(std::memory_order_relaxed);
   s.control_received = m.control_received.load(std::memory_order_relaxed);
   s.control_dropped = m.control_dropped.load(std::memory_order_relaxed);

@@ -16,6 +16,8 @@
 //    No allocation, no lock, no Cyclone call. The master state arrives in its own ring
 //    from the crew arbiter; dds-pub publishes it when control_generation changes and at
 //    master_state_hz (by simulated time, so the rate follows the model, not the wall).
+//    Sonar waterfall rows arrive the same way, in a ring the sensors component pushes at
+//    each row (SensorsComponent::add_waterfall_reader); dds-pub publishes every row.
 //  - poll (kernel thread, drain phase, as a kernel::InputSource): moves received
 //    ControlInput bytes into the tick's batch as kControlInput inputs, logged and then
 //    decoded in the kernel thread by crew like every other input. A full batch leaves
@@ -33,6 +35,7 @@
 #include "kernel/input.hpp"
 #include "kernel/kernel.hpp"
 #include "kernel/ownship.hpp"
+#include "kernel/sensors/sensors.hpp"
 #include "net/dis/entity_table.hpp"
 #include "net/dds/config.hpp"
 #include "net/dds/topics.hpp"
@@ -51,6 +54,11 @@ struct Feeds {
   // The DIS remote entity table (read in emit): remote_entities_per_tick entries per tick,
   // round robin; an entity missing from two whole passes is disposed by dds-pub.
   const net::dis::EntityTable* remotes = nullptr;
+  // Passive sonar waterfall rows: a ring the sensors component pushes at each row
+  // (SensorsComponent::add_waterfall_reader); dds-pub pops and publishes every row, keyed
+  // by own_id (the own ship's DIS entity id, [dis] site/application/entity).
+  kernel::sensors::WaterfallRing* waterfall = nullptr;
+  net::dis::EntityId own_id{};
 };
 
 struct BridgeStats {

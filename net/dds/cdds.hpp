@@ -10,6 +10,7 @@
 #include "net/idl/master_state.h"
 #include "net/idl/refusal_count.h"
 #include "net/idl/remote_entity.h"
+#include "net/idl/sonar_waterfall.h"
 #include "net/idl/station_status.h"
 #include "net/idl/vehicle_state.h"
 
@@ -22,5 +23,6 @@ using ControlInputMsg = keel_msgs_msg_dds__ControlInput_;
 using KernelHealthMsg = keel_msgs_msg_dds__KernelHealth_;
 using RefusalCountMsg = keel_msgs_msg_dds__RefusalCount_;
 using StationStatusMsg = keel_msgs_msg_dds__StationStatus_;
+using SonarWaterfallMsg = keel_msgs_msg_dds__SonarWaterfall_;
 
 }  // namespace keel::net::dds

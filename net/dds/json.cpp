@@ -240,4 +240,20 @@ J to_json(const KernelHealthMsg& m) {
   return j;
 }
 
+J to_json(const SonarWaterfallMsg& m) {
+  J j;
+  j["t_sample_ns"] = m.t_sample_ns;
+  j["seq"] = m.seq;
+  j["site"] = m.site;
+  j["application"] = m.application;
+  j["entity"] = m.entity;
+  j["interval_s"] = m.interval_s;
+  j["bin_width_deg"] = m.bin_width_deg;
+  j["beamwidth_deg"] = m.beamwidth_deg;
+  j["own_heading_deg"] = m.own_heading_deg;
+  j["noise_db"] = m.noise_db;
+  j["level_db"] = arr(m.level_db);
+  return j;
+}
+
 }  // namespace keel::net::dds

@@ -12,6 +12,7 @@ nlohmann::ordered_json to_json(const MasterStateMsg& m);
 nlohmann::ordered_json to_json(const RemoteEntityMsg& m);
 nlohmann::ordered_json to_json(const ControlInputMsg& m);
 nlohmann::ordered_json to_json(const KernelHealthMsg& m);
+nlohmann::ordered_json to_json(const SonarWaterfallMsg& m);
 
 // A disposed (or unregistered) instance: {"disposed": true, <key fields>} for keyed topics
 // (remote_entities), {"disposed": true} otherwise. Never the sample's (zeroed) data fields.

@@ -78,6 +78,7 @@ ListenResult listen(const ListenOptions& opt,
       case Topic::kRemoteEntities: res.received += take_all<RemoteEntityMsg>(reader, on_sample, budget); break;
       case Topic::kControlInput: res.received += take_all<ControlInputMsg>(reader, on_sample, budget); break;
       case Topic::kHealth: res.received += take_all<KernelHealthMsg>(reader, on_sample, budget); break;
+      case Topic::kSonarWaterfall: res.received += take_all<SonarWaterfallMsg>(reader, on_sample, budget); break;
     }
   }
   return res;

@@ -44,6 +44,7 @@ const dds_topic_descriptor_t* descriptor(Topic t) noexcept {
     case Topic::kRemoteEntities: return &keel_msgs_msg_dds__RemoteEntity__desc;
     case Topic::kControlInput: return &keel_msgs_msg_dds__ControlInput__desc;
     case Topic::kHealth: return &keel_msgs_msg_dds__KernelHealth__desc;
+    case Topic::kSonarWaterfall: return &keel_msgs_msg_dds__SonarWaterfall__desc;
   }
   return nullptr;
 }
@@ -69,6 +70,11 @@ dds_qos_t* make_qos(Topic t, int32_t reader_depth) {
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
       depth = 16;
+      break;
+    case Topic::kSonarWaterfall:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      depth = keel_msgs_msg_SonarWaterfall_Constants_HISTORY_DEPTH;
       break;
   }
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, reader_depth > 0 ? reader_depth : depth);

@@ -363,4 +363,24 @@ size_t wire_of(const ControlInputMsg& in, std::span<uint8_t> out) noexcept {
   return assemble_wire(f, out);
 }
 
+
+static_assert(kernel::sensors::kWaterfallBins == keel_msgs_msg_SonarWaterfall_Constants_BINS &&
+                  sizeof(SonarWaterfallMsg::level_db) / sizeof(float) == kernel::sensors::kWaterfallBins,
+              "net/idl/sonar_waterfall.idl BINS and level_db follow kernel/sensors/sonar.hpp kWaterfallBins");
+
+void fill_sonar_waterfall(const kernel::sensors::WaterfallRow& r, const net::dis::EntityId& id,
+                          SonarWaterfallMsg& o) noexcept {
+  o.t_sample_ns = r.t_sample_ns;
+  o.seq = r.seq;
+  o.site = id.site;
+  o.application = id.application;
+  o.entity = id.entity;
+  o.interval_s = r.interval_s;
+  o.bin_width_deg = static_cast<float>(kernel::sensors::kWaterfallBinWidthDeg);
+  o.beamwidth_deg = r.beamwidth_deg;
+  o.own_heading_deg = r.own_heading_deg;
+  o.noise_db = r.noise_db;
+  std::copy(r.level_db.begin(), r.level_db.end(), o.level_db);
+}
+
 }  // namespace keel::net::dds

@@ -8,6 +8,7 @@
 #include "kernel/crew/master_state.hpp"
 #include "kernel/kernel.hpp"
 #include "kernel/ownship.hpp"
+#include "kernel/sensors/sonar.hpp"
 #include "net/dis/entity_table.hpp"
 #include "net/dds/cdds.hpp"
 #include "net/dds/control_wire.hpp"
@@ -41,6 +42,10 @@ struct RemoteRecord {
 void copy_remote(const net::dis::RemoteEntity& e, int64_t t_sample_ns, RemoteRecord& out) noexcept;
 // dds-pub: the sample, with geodetic position and Euler angles (ECEF and NED) derived.
 void fill_remote_entity(const RemoteRecord& r, RemoteEntityMsg& out) noexcept;
+
+// dds-pub: one sonar waterfall row (kernel/sensors/sonar.hpp) for the own ship `id`.
+void fill_sonar_waterfall(const kernel::sensors::WaterfallRow& r, const net::dis::EntityId& id,
+                          SonarWaterfallMsg& out) noexcept;
 
 // The DDS bridge's own counters, folded into the health sample.
 struct IoCounters {

@@ -7,6 +7,8 @@
 //   remote_entities  reliable, keep last 1 per instance, volatile (keyed; disposals arrive)
 //   control_input    reliable, keep last 16, volatile          (orders must not be lost)
 //   health           reliable, transient local, keep last 1    (1 Hz; a monitor sees the last)
+//   sonar_waterfall  reliable, transient local, keep last 64 per instance (a display that
+//                    joins late gets the last 64 rows of its bearing-time history at once)
 #pragma once
 
 #include <array>
@@ -22,8 +24,9 @@ enum class Topic : uint8_t {
   kRemoteEntities = 2,
   kControlInput = 3,
   kHealth = 4,
+  kSonarWaterfall = 5,
 };
-inline constexpr size_t kTopicCount = 5;
+inline constexpr size_t kTopicCount = 6;
 
 struct TopicInfo {
   Topic topic;
@@ -42,6 +45,8 @@ inline constexpr std::array<TopicInfo, kTopicCount> kTopics{{
     {Topic::kControlInput, "control_input", "rt/keel/control_input",
      "keel_msgs::msg::dds_::ControlInput_"},
     {Topic::kHealth, "health", "rt/keel/health", "keel_msgs::msg::dds_::KernelHealth_"},
+    {Topic::kSonarWaterfall, "sonar_waterfall", "rt/keel/sonar_waterfall",
+     "keel_msgs::msg::dds_::SonarWaterfall_"},
 }};
 
 constexpr const TopicInfo& info(Topic t) noexcept { return kTopics[static_cast<size_t>(t)]; }

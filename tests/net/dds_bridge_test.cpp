@@ -50,6 +50,31 @@ class FakeVehicle final : public kernel::Component {
   kernel::OwnShip& s_;
 };
 
+// Pushes a sonar waterfall row every 10th tick into the bridge's ring, as the sensors
+// component does at its row interval (kernel/sensors/sensors.hpp).
+class FakeWaterfall final : public kernel::Component {
+ public:
+  kernel::sensors::WaterfallRing ring;
+  [[nodiscard]] std::string_view name() const noexcept override { return "fake-waterfall"; }
+  void step(const kernel::TickContext& ctx) noexcept override {
+    if (ctx.tick % 10 != 0) return;
+    expected(ctx.tick / 10 + 1, row_);
+    ring.push(row_);
+  }
+  static void expected(uint64_t seq, kernel::sensors::WaterfallRow& r) noexcept {
+    r.seq = seq;
+    r.t_sample_ns = static_cast<int64_t>(seq - 1) * 200'000'000;
+    r.interval_s = 0.2f;
+    r.beamwidth_deg = 8.0f;
+    r.own_heading_deg = static_cast<float>(seq);
+    r.noise_db = 40.0f;
+    for (size_t b = 0; b < r.level_db.size(); ++b) r.level_db[b] = 40.0f + 0.1f * static_cast<float>(b + seq);
+  }
+
+ private:
+  kernel::sensors::WaterfallRow row_{};
+};
+
 // Calls `done` every 5 ms until it returns true or `timeout` has passed; returns whether it did.
 template <typename Pred>
 bool wait_until(Pred done, std::chrono::milliseconds timeout) {
@@ -88,6 +113,7 @@ struct Rig {
   std::unique_ptr<kernel::Kernel> k;
   kernel::OwnShip own;
   std::unique_ptr<FakeVehicle> vehicle;
+  std::unique_ptr<FakeWaterfall> waterfall = std::make_unique<FakeWaterfall>();
   std::unique_ptr<Bridge> bridge;
 
   explicit Rig(uint64_t max_ticks = 0) {
@@ -100,11 +126,14 @@ struct Rig {
     Feeds feeds;
     feeds.ownship = &own;
     feeds.kernel = k.get();
+    feeds.waterfall = &waterfall->ring;
+    feeds.own_id = {7, 3101, 9};
     std::string err;
     bridge = Bridge::create(cfg, feeds, kc.rate_hz, err);
     if (!bridge) FAIL(err.c_str());
     k->add_source(bridge.get());
     k->add_component(vehicle.get());
+    k->add_component(waterfall.get());
     k->add_component(bridge.get());
     k->freeze();
   }
@@ -142,6 +171,45 @@ TEST(DdsBridge, VehicleStateSamplesCarryTheTickState) {
     fill_vehicle_state(e, m.tick, want);
     MEMCMP_EQUAL(&want, &m, sizeof m);
   }
+}
+
+// Waterfall rows from the sensors' ring: every row written (or counted as dropped), each
+// sample the row handed off, keyed by the own ship's DIS entity id.
+TEST(DdsBridge, SonarWaterfallRowsArriveKeyedByTheOwnShip) {
+  std::string err;
+  auto pp = Participant::create(test_domain(), err);
+  CHECK_TEXT(pp != nullptr, err.c_str());
+  const dds_entity_t reader = pp->reader(Topic::kSonarWaterfall, err, 256);
+  CHECK_TEXT(reader > 0, err.c_str());
+  Rig rig;
+  for (int i = 0; i < 100; ++i) {
+    rig.k->run_one_tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // pacing, not synchronisation
+  }
+  rig.bridge->stop();
+  const auto s = rig.bridge->stats();
+  const auto t = static_cast<size_t>(Topic::kSonarWaterfall);
+  LONGS_EQUAL(10, s.handed_off[t]);
+  CHECK_EQUAL(10u, s.written[t] + s.ring_dropped[t]);
+  CHECK(s.written[t] >= 1);
+  // Transient local, keep last 64: rows written before the reader was matched still arrive.
+  const auto got = take_until<SonarWaterfallMsg>(reader, s.written[t], 5.0);
+  LONGS_EQUAL(s.written[t], got.size());
+  uint64_t last_seq = 0;
+  for (const auto& m : got) {
+    CHECK(m.seq > last_seq);
+    last_seq = m.seq;
+    kernel::sensors::WaterfallRow r;
+    FakeWaterfall::expected(m.seq, r);
+    SonarWaterfallMsg want{};
+    fill_sonar_waterfall(r, {7, 3101, 9}, want);
+    MEMCMP_EQUAL(&want, &m, sizeof m);
+    LONGS_EQUAL(7, m.site);
+    LONGS_EQUAL(3101, m.application);
+    LONGS_EQUAL(9, m.entity);
+    DOUBLES_EQUAL(2.0, m.bin_width_deg, 0.0);
+  }
+  LONGS_EQUAL(10, last_seq);  // the last row is always written
 }
 
 TEST(DdsBridge, HealthReportsTickStatisticsAndRefusals) {
@@ -302,6 +370,7 @@ TEST(DdsBridge, KernelThreadDoesNotAllocateOver10000TicksWithDdsAttached) {
   CHECK(rig.k->inputs() > 0);  // ControlInput reached the kernel during the run
   rig.bridge->stop();
   CHECK(rig.bridge->stats().written[static_cast<size_t>(Topic::kVehicleState)] > 0);
+  LONGS_EQUAL(1'000, rig.bridge->stats().handed_off[static_cast<size_t>(Topic::kSonarWaterfall)]);  // rows attached too
 }
 
 TEST(DdsBridge, MasterStateIsPublishedOnChangeAndAtItsRate) {
@@ -393,6 +462,7 @@ TEST(DdsQos, TopicsHaveTheDocumentedQos) {
       {Topic::kRemoteEntities, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, 1},
       {Topic::kControlInput, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, 16},
       {Topic::kHealth, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1},
+      {Topic::kSonarWaterfall, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 64},
   };
   for (const auto& want : wants) {
     dds_qos_t* q = make_qos(want.t);

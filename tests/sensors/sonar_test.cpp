@@ -1,6 +1,7 @@
 // Passive sonar: the sonar equation's terms against their closed forms, detection ranges of
 // a merchant at 15 kn and a quiet submarine at 5 kn at several own-ship speeds (issue 11,
 // acceptance 2), bearing noise, waterfall rows.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -132,4 +133,38 @@ TEST(Sonar, WaterfallRowShowsTheContactAboveTheNoise) {
   LONGS_EQUAL(60, peak);  // 120..122 deg
   CHECK(row.level_db[peak] > row.noise_db + 20.0f);
   CHECK(std::fabs(row.level_db[0] - row.noise_db) < 6.0f);  // opposite side: noise
+}
+
+// The row rate is the configured one at any tick rate: rows fall on the interval's grid (the
+// first tick at or after each multiple), not one interval after the tick of the last row
+// (which at 60 Hz, dt 16,666,667 ns, gave a row every 61 ticks: 0.984 rows a second).
+TEST(Sonar, WaterfallRowsKeepTheConfiguredRateAtAnyTickRate) {
+  SensorsConfig cfg = shipped_config();
+  for (const double interval_s : {1.0, 0.25}) {
+    cfg.sonar.waterfall_interval_s = interval_s;
+    for (const int64_t dt_ns : {int64_t{16'666'667}, int64_t{20'000'000}, int64_t{100'000'000}, int64_t{1'000'000}}) {
+      Sonar sonar(cfg, 3);
+      Rng rng(5);
+      FakeContacts contacts;
+      const OwnShip own = own_at(0, 0, 100.0, 0.0, 5.0);
+      WaterfallRow row;
+      const auto iv_ns = static_cast<int64_t>(interval_s * 1e9);
+      int64_t rows = 0, last_ns = -1, worst_late_ns = 0;
+      for (int64_t t = dt_ns; t < 600'000'000'000 + dt_ns; t += dt_ns) {
+        if (!sonar.waterfall(contacts, own, t, rng, row)) continue;
+        ++rows;
+        if (last_ns >= 0) {
+          const int64_t due = (t / iv_ns) * iv_ns;  // the grid point this row is for
+          worst_late_ns = std::max(worst_late_ns, t - due);
+          CHECK(t - last_ns > 0);
+        }
+        last_ns = t;
+      }
+      // 600 s: one row per interval (plus the first, at the first tick).
+      LONGS_EQUAL(static_cast<long>(600.0 / interval_s) + 1, static_cast<long>(rows));
+      CHECK(worst_late_ns < dt_ns);
+      LONGS_EQUAL(rows, static_cast<long>(row.seq));
+      DOUBLES_EQUAL(interval_s, row.interval_s, 1e-6);
+    }
+  }
 }

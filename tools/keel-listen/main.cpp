@@ -1,6 +1,7 @@
 // keel-listen: subscribes to one of Keel's DDS topics and prints every sample as one JSON
 // line on stdout (field names as in net/idl/*.idl), for people and for tests.
-//   keel-listen --topic vehicle_state|master_state|remote_entities|health|control_input
+//   keel-listen --topic vehicle_state|master_state|remote_entities|health|control_input|
+//                       sonar_waterfall
 //               [--count N] [--timeout S] [--domain D]
 // Exit codes: 0 the requested count arrived (or, without --count, the timeout ended a
 // normal listen), 1 fewer than --count samples before the timeout, 2 usage, 4 DDS set-up
@@ -8,6 +9,7 @@
 #include <csignal>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -24,8 +26,13 @@ int main(int argc, char** argv) {
   CLI::App app{"keel-listen: print Keel's DDS samples as JSON lines"};
   std::string topic = "vehicle_state";
   keel::net::dds::ListenOptions opt;
-  app.add_option("--topic", topic, "vehicle_state, master_state, remote_entities, health, control_input")
-      ->check(CLI::IsMember({"vehicle_state", "master_state", "remote_entities", "health", "control_input"}));
+  std::vector<std::string> names;
+  std::string names_text;
+  for (const auto& t : keel::net::dds::kTopics) {
+    names.emplace_back(t.short_name);
+    names_text += (names_text.empty() ? "" : ", ") + names.back();
+  }
+  app.add_option("--topic", topic, names_text)->check(CLI::IsMember(names));
   app.add_option("--count", opt.count, "Stop after N samples (default: until the timeout or Ctrl-C)");
   app.add_option("--timeout", opt.timeout_s, "Give up after S seconds (0: never; default 10)")
       ->check(CLI::NonNegativeNumber);
