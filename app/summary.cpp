@@ -603,6 +603,23 @@ std::string summary_json(Topology& topo) {
     d["control_received"] = s.control_received;
     d["control_delivered"] = s.control_delivered;
     d["control_dropped"] = s.control_dropped;
+    // Each publisher's (DDS writer's) share of the ControlInput ring (issue 15 item 6).
+    d["control_dropped_share"] = s.control_dropped_share;
+    d["control_publishers"] = s.control_publishers;
+    d["control_publishers_overflow"] = s.control_publishers_overflow;
+    nlohmann::ordered_json pubs = nlohmann::ordered_json::array();
+    for (size_t slot = 0; slot < s.publisher.size(); ++slot) {
+      const auto& p = s.publisher[slot];
+      if (p.received == 0) continue;
+      pubs.push_back({{"slot", slot},
+                      {"received", p.received},
+                      {"delivered", p.delivered},
+                      {"dropped_share", p.dropped_share},
+                      {"dropped_ring", p.dropped_ring},
+                      {"pending", p.pending},
+                      {"max_latency_ms", static_cast<double>(p.max_latency_ns) * 1e-6}});
+    }
+    d["control_by_publisher"] = pubs;
     d["remote_disposed"] = s.remote_disposed;
     j["dds"] = d;
   }

@@ -22,6 +22,7 @@ namespace {
 struct ControlRecord {
   int64_t rx_time_ns = 0;
   uint16_t size = 0;
+  uint8_t publisher = 0;  // slot in the publisher table (its share of the ring)
   std::array<uint8_t, kControlWireMax> bytes{};
 };
 
@@ -65,7 +66,24 @@ struct Bridge::Impl {
   std::atomic<uint64_t> remote_disposed{0};
   kernel::LatestRing<KernelHealthMsg, 4> health_ring;
   // dds-sub -> kernel thread.
-  kernel::SpscRing<ControlRecord, 256> control_ring;
+  kernel::SpscRing<ControlRecord, kControlRing> control_ring;
+  // Per-publisher share of control_ring (issue 15 item 6): a slot per DDS publication
+  // (writer GUID, as the sample info's publication handle), at most kControlShare of its
+  // samples in the ring at once; beyond that its samples are dropped and counted on its
+  // slot, so one flooding writer cannot push out another writer's samples. Slots are
+  // taken by dds-sub (handle, last_seen) and released by the kernel thread (in_ring).
+  // More publishers than slots share the last slot (counted as publishers_overflow).
+  struct PublisherSlot {
+    uint64_t handle = 0;             // dds-sub only; 0: free
+    int64_t last_seen_ns = 0;        // dds-sub only
+    std::atomic<uint32_t> in_ring{0};
+    std::atomic<uint64_t> received{0}, delivered{0}, dropped_share{0}, dropped_ring{0};
+    std::atomic<int64_t> max_latency_ns{0};  // written (source timestamp) to taken, same host
+  };
+  std::array<PublisherSlot, kControlPublishers + 1> publishers{};
+  std::atomic<uint64_t> control_dropped_share{0};
+  std::atomic<uint64_t> publishers_seen{0};
+  std::atomic<uint64_t> publishers_overflow{0};
 
   // dds-pub scratch.
   kernel::crew::MasterState master_scratch{};
@@ -182,6 +200,35 @@ struct Bridge::Impl {
     drain_rings();
   }
 
+  // dds-sub: the slot of a publication handle. A new publisher takes a free slot, else
+  // the least recently seen slot with nothing in the ring and silent for kSlotIdle_ns
+  // (panels come and go over a long run), else it shares the overflow slot.
+  size_t publisher_slot(uint64_t handle, int64_t now_ns) noexcept {
+    constexpr int64_t kSlotIdle_ns = 5'000'000'000;
+    size_t reuse = kControlPublishers;
+    for (size_t k = 0; k < kControlPublishers; ++k) {
+      PublisherSlot& ps = publishers[k];
+      if (ps.handle == handle) {
+        ps.last_seen_ns = now_ns;
+        return k;
+      }
+      const bool idle = ps.handle == 0 || (ps.in_ring.load(std::memory_order_acquire) == 0 &&
+                                           now_ns - ps.last_seen_ns > kSlotIdle_ns);
+      if (idle && (reuse == kControlPublishers || ps.handle == 0 ||
+                   (publishers[reuse].handle != 0 && ps.last_seen_ns < publishers[reuse].last_seen_ns))) {
+        reuse = k;
+      }
+    }
+    publishers_seen.fetch_add(1, std::memory_order_relaxed);
+    if (reuse == kControlPublishers) {
+      publishers_overflow.fetch_add(1, std::memory_order_relaxed);
+      return kControlPublishers;
+    }
+    publishers[reuse].handle = handle;
+    publishers[reuse].last_seen_ns = now_ns;
+    return reuse;
+  }
+
   void sub_loop() noexcept {
     constexpr int32_t kBatch = 16;
     std::array<ControlInputMsg, kBatch> samples{};
@@ -198,8 +245,27 @@ struct Bridge::Impl {
           control_received.fetch_add(1, std::memory_order_relaxed);
           ControlRecord rec;
           rec.rx_time_ns = dds_time();
+          const size_t slot = publisher_slot(infos[static_cast<size_t>(i)].publication_handle, rec.rx_time_ns);
+          PublisherSlot& ps = publishers[slot];
+          ps.received.fetch_add(1, std::memory_order_relaxed);
+          const int64_t latency = rec.rx_time_ns - infos[static_cast<size_t>(i)].source_timestamp;
+          if (latency > ps.max_latency_ns.load(std::memory_order_relaxed)) {
+            ps.max_latency_ns.store(latency, std::memory_order_relaxed);
+          }
+          if (ps.in_ring.load(std::memory_order_acquire) >= kControlShare) {
+            ps.dropped_share.fetch_add(1, std::memory_order_relaxed);
+            control_dropped_share.fetch_add(1, std::memory_order_relaxed);
+            control_dropped.fetch_add(1, std::memory_order_relaxed);
+            continue;
+          }
+          rec.publisher = static_cast<uint8_t>(slot);
           rec.size = static_cast<uint16_t>(wire_of(samples[static_cast<size_t>(i)], rec.bytes));
-          if (!control_ring.push(rec)) control_dropped.fetch_add(1, std::memory_order_relaxed);
+          ps.in_ring.fetch_add(1, std::memory_order_acq_rel);
+          if (!control_ring.push(rec)) {
+            ps.in_ring.fetch_sub(1, std::memory_order_acq_rel);
+            ps.dropped_ring.fetch_add(1, std::memory_order_relaxed);
+            control_dropped.fetch_add(1, std::memory_order_relaxed);
+          }
         }
       }
     }
@@ -230,7 +296,12 @@ std::unique_ptr<Bridge> Bridge::create(const DdsConfig& cfg, const Feeds& feeds,
     impl->writers[idx(Topic::kSonarWaterfall)] = impl->pp->writer(Topic::kSonarWaterfall, error);
     if (impl->writers[idx(Topic::kSonarWaterfall)] == 0) return nullptr;
   }
-  impl->control_reader = impl->pp->reader(Topic::kControlInput, error);
+  // Keep all, bounded (issue 15 item 6): with keep-last 16 the reader's one history was
+  // shared by every writer, so a flood overwrote a panel's heartbeats before dds-sub took
+  // them. Full, the reader acknowledges nothing more and each reliable writer resends its
+  // own samples: a flood only slows the flood.
+  impl->control_reader =
+      impl->pp->reader(Topic::kControlInput, error, -static_cast<int32_t>(kControlReaderSamples));
   if (impl->control_reader == 0) return nullptr;
   const dds_entity_t pp = impl->pp->handle();
   impl->waitset = dds_create_waitset(pp);
@@ -335,8 +406,13 @@ void Bridge::poll(uint64_t /*tick*/, int64_t /*sim_time_ns*/, kernel::InputBatch
     const auto st = batch.push(kernel::InputKind::kControlInput, 0, r->rx_time_ns,
                                std::span<const uint8_t>(r->bytes.data(), r->size));
     if (st == Status::kFull) break;  // next tick
+    Impl::PublisherSlot& ps = m.publishers[r->publisher];
     m.control_ring.drop_front();
-    if (st == Status::kOk) m.control_delivered.fetch_add(1, std::memory_order_relaxed);
+    ps.in_ring.fetch_sub(1, std::memory_order_acq_rel);
+    if (st == Status::kOk) {
+      m.control_delivered.fetch_add(1, std::memory_order_relaxed);
+      ps.delivered.fetch_add(1, std::memory_order_relaxed);
+    }
   }
 }
 
@@ -360,6 +436,19 @@ BridgeStats Bridge::stats() const noexcept {
   s.control_received = m.control_received.load(std::memory_order_relaxed);
   s.control_dropped = m.control_dropped.load(std::memory_order_relaxed);
   s.control_delivered = m.control_delivered.load(std::memory_order_relaxed);
+  s.control_dropped_share = m.control_dropped_share.load(std::memory_order_relaxed);
+  s.control_publishers = m.publishers_seen.load(std::memory_order_relaxed);
+  s.control_publishers_overflow = m.publishers_overflow.load(std::memory_order_relaxed);
+  for (size_t k = 0; k <= kControlPublishers; ++k) {
+    const Impl::PublisherSlot& ps = m.publishers[k];
+    PublisherStats& o = s.publisher[k];
+    o.received = ps.received.load(std::memory_order_relaxed);
+    o.delivered = ps.delivered.load(std::memory_order_relaxed);
+    o.dropped_share = ps.dropped_share.load(std::memory_order_relaxed);
+    o.dropped_ring = ps.dropped_ring.load(std::memory_order_relaxed);
+    o.max_latency_ns = ps.max_latency_ns.load(std::memory_order_relaxed);
+    o.pending = ps.in_ring.load(std::memory_order_relaxed);
+  }
   s.remote_disposed = m.remote_disposed.load(std::memory_order_relaxed);
   return s;
 }

@@ -61,6 +61,20 @@ struct Feeds {
   net::dis::EntityId own_id{};
 };
 
+// ControlInput ring to the kernel, and each publisher's share of it (bridge.cpp).
+inline constexpr size_t kControlRing = 1024;
+inline constexpr size_t kControlPublishers = 32;  // slots; one more is shared by the rest
+inline constexpr uint32_t kControlShare = 16;     // samples of one publisher in the ring at once
+inline constexpr size_t kControlReaderSamples = 256;  // the reader's keep-all history bound
+static_assert((kControlPublishers + 1) * kControlShare <= kControlRing,
+              "every publisher at its share together still fits the ring");
+
+struct PublisherStats {
+  uint64_t received = 0, delivered = 0, dropped_share = 0, dropped_ring = 0;
+  int64_t max_latency_ns = 0;  // longest from the writer's source timestamp to dds-sub's take
+  uint64_t pending = 0;        // in the ring now (received, not yet delivered)
+};
+
 struct BridgeStats {
   std::array<uint64_t, kTopicCount> handed_off{};   // pushed by the kernel thread
   std::array<uint64_t, kTopicCount> written{};      // dds_write calls that succeeded
@@ -69,6 +83,10 @@ struct BridgeStats {
   uint64_t control_received = 0;   // ControlInput samples taken
   uint64_t control_dropped = 0;    // lost: ring full or sample out of bounds
   uint64_t control_delivered = 0;  // handed to the kernel as kControlInput
+  uint64_t control_dropped_share = 0;        // of control_dropped: a publisher over its share
+  uint64_t control_publishers = 0;           // publishers (writers) seen
+  uint64_t control_publishers_overflow = 0;  // of them, sharing the last slot
+  std::array<PublisherStats, kControlPublishers + 1> publisher{};  // by slot
   uint64_t remote_disposed = 0;    // remote entity instances disposed (dropped by the table)
 };
 

@@ -152,7 +152,11 @@ dds_entity_t Participant::writer(Topic t, std::string& error) {
 dds_entity_t Participant::reader(Topic t, std::string& error, int32_t reader_depth) {
   const dds_entity_t tp = topic(t, error);
   if (tp == 0) return 0;
-  dds_qos_t* q = make_qos(t, reader_depth);
+  dds_qos_t* q = make_qos(t, reader_depth > 0 ? reader_depth : 0);
+  if (reader_depth < 0) {  // keep all, at most -reader_depth samples (then not acknowledged: resent)
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_resource_limits(q, -reader_depth, DDS_LENGTH_UNLIMITED, -reader_depth);
+  }
   const dds_entity_t r = dds_create_reader(pp_, tp, q, nullptr);
   dds_delete_qos(q);
   if (r < 0) {

@@ -24,7 +24,10 @@ class Participant {
   [[nodiscard]] dds_entity_t handle() const noexcept { return pp_; }
   // 0 on failure (error says why).
   dds_entity_t writer(Topic t, std::string& error);
-  // reader_depth > 0 overrides the keep-last depth (tools that print every sample).
+  // reader_depth > 0 overrides the keep-last depth (tools that print every sample);
+  // reader_depth < 0: keep all, at most -reader_depth samples (a full reader acknowledges
+  // nothing more, so each reliable writer resends its own samples: no writer's samples
+  // overwrite another's).
   dds_entity_t reader(Topic t, std::string& error, int32_t reader_depth = 0);
 
  private:

@@ -5,7 +5,8 @@
 //   vehicle_state    best effort, keep last 1, volatile        (50 Hz state: newest wins)
 //   master_state     reliable, transient local, keep last 1    (late joiner complete at once)
 //   remote_entities  reliable, keep last 1 per instance, volatile (keyed; disposals arrive)
-//   control_input    reliable, keep last 16, volatile          (orders must not be lost)
+//   control_input    reliable, keep last 16, volatile          (orders must not be lost;
+//                    Keel's reader keeps all, at most 256: dds-001)
 //   health           reliable, transient local, keep last 1    (1 Hz; a monitor sees the last)
 //   sonar_waterfall  reliable, transient local, keep last 64 per instance (a display that
 //                    joins late gets the last 64 rows of its bearing-time history at once)

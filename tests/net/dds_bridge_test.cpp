@@ -272,19 +272,23 @@ TEST(DdsBridge, ControlInputArrivesAsCrewWireBytes) {
   LONGS_EQUAL(1, rig.bridge->stats().control_received);
 }
 
-// A panel that outruns the kernel: the receive ring (256 samples) keeps the oldest and
-// refuses the newest, counting each; nothing taken from DDS goes unaccounted.
-TEST(DdsBridge, ControlInputRingFullRefusesTheNewestAndCountsThem) {
+// A panel that outruns the kernel (issue 15 item 6): each publisher (DDS writer) may have
+// kControlShare samples in the receive ring at once; beyond that its samples are dropped
+// and counted on its slot, and another publisher's samples still get in. Nothing taken
+// from DDS goes unaccounted: received = delivered + dropped, per publisher and in all.
+TEST(DdsBridge, APublisherBeyondItsShareIsDroppedAndCountedAndAnotherStillGetsIn) {
   Rig rig;
   std::string err;
   auto pp = Participant::create(test_domain(), err);
-  const dds_entity_t w = pp->writer(Topic::kControlInput, err);
-  CHECK_TEXT(w > 0, err.c_str());
+  const dds_entity_t flood = pp->writer(Topic::kControlInput, err);
+  const dds_entity_t panel = pp->writer(Topic::kControlInput, err);
+  CHECK_TEXT(flood > 0 && panel > 0, err.c_str());
   const bool matched = wait_until(
       [&] {
-        dds_publication_matched_status_t ms{};
-        (void)dds_get_publication_matched_status(w, &ms);
-        return ms.current_count > 0;
+        dds_publication_matched_status_t a{}, b{};
+        (void)dds_get_publication_matched_status(flood, &a);
+        (void)dds_get_publication_matched_status(panel, &b);
+        return a.current_count > 0 && b.current_count > 0;
       },
       std::chrono::seconds(10));
   CHECK_TEXT(matched, "the bridge's reader did not match within 10 s");
@@ -292,35 +296,49 @@ TEST(DdsBridge, ControlInputRingFullRefusesTheNewestAndCountsThem) {
   f.payload_size = 1;
   f.mac_size = 16;
   ControlInputMsg msg;
-  // Each write waits until the receive thread has taken it (a condition, not a sleep), so
-  // the reader's keep-last cache never overflows whatever the load: exactly 600 arrive.
-  for (uint64_t i = 0; i < 600; ++i) {
-    ++f.counter;
-    to_msg(f, msg);
-    CHECK(dds_write(w, &msg) == DDS_RETCODE_OK);
-    const auto t0 = std::chrono::steady_clock::now();
-    while (rig.bridge->stats().control_received < i + 1) {
-      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(10)) {
-        FAIL("the bridge's receive thread did not take a ControlInput within 10 s");
-      }
-      std::this_thread::sleep_for(std::chrono::microseconds(50));
+  // Each write waits until the receive thread has taken it (a condition, not a sleep).
+  auto write_taken = [&](dds_entity_t w, uint64_t n) {
+    for (uint64_t i = 0; i < n; ++i) {
+      const uint64_t before = rig.bridge->stats().control_received;
+      ++f.counter;
+      to_msg(f, msg);
+      CHECK(dds_write(w, &msg) == DDS_RETCODE_OK);
+      CHECK_TEXT(wait_until([&] { return rig.bridge->stats().control_received > before; }, std::chrono::seconds(10)),
+                 "the bridge's receive thread did not take a ControlInput within 10 s");
     }
-  }
-  const BridgeStats before = rig.bridge->stats();
-  LONGS_EQUAL(600, before.control_received);
-  LONGS_EQUAL(600 - 256, before.control_dropped);
-  LONGS_EQUAL(0, before.control_delivered);
+  };
+  write_taken(flood, 600);
+  const BridgeStats mid = rig.bridge->stats();
+  LONGS_EQUAL(600, mid.control_received);
+  LONGS_EQUAL(600 - kControlShare, mid.control_dropped);
+  LONGS_EQUAL(600 - kControlShare, mid.control_dropped_share);
+  LONGS_EQUAL(0, mid.control_delivered);
+  write_taken(panel, 10);  // the flood's share is full; the panel's is not
+  const BridgeStats full = rig.bridge->stats();
+  LONGS_EQUAL(610, full.control_received);
+  LONGS_EQUAL(600 - kControlShare, full.control_dropped);
+  LONGS_EQUAL(2, full.control_publishers);
 
   auto batch = std::make_unique<kernel::InputBatch>();
   batch->clear(0);
   rig.bridge->poll(0, 0, *batch);
-  LONGS_EQUAL(256, batch->size());
+  LONGS_EQUAL(kControlShare + 10, batch->size());
   const BridgeStats after = rig.bridge->stats();
-  LONGS_EQUAL(256, after.control_delivered);
+  LONGS_EQUAL(kControlShare + 10, after.control_delivered);
   CHECK_EQUAL(after.control_received, after.control_delivered + after.control_dropped);
+  size_t flood_slots = 0, panel_slots = 0;
+  for (const PublisherStats& p : after.publisher) {
+    CHECK_EQUAL(p.received, p.delivered + p.dropped_share + p.dropped_ring);
+    if (p.received == 600 && p.delivered == kControlShare && p.dropped_share == 600 - kControlShare) ++flood_slots;
+    if (p.received == 10 && p.delivered == 10 && p.dropped_share == 0) ++panel_slots;
+  }
+  LONGS_EQUAL(1, flood_slots);
+  LONGS_EQUAL(1, panel_slots);
+  // Drained, the flood has its share again.
+  write_taken(flood, 3);
   batch->clear(1);
   rig.bridge->poll(1, 0, *batch);
-  LONGS_EQUAL(0, batch->size());
+  LONGS_EQUAL(3, batch->size());
 }
 
 TEST(DdsBridge, OutOfBoundsControlInputBecomesMalformedWire) {

@@ -8,8 +8,14 @@
 // clock in microseconds, so successive runs keep increasing). SIGINT or SIGTERM ends the
 // heartbeats early: the panel then waits for its acknowledgements and exits as usual (a
 // test keeps one panel alive for as long as it needs, then stops it).
+// Flooding (issue 15 item 6, hostile testing): --flood RATE --flood-for S publishes the
+// control input (--set) again and again, each with a fresh counter, RATE samples a second
+// (0: as fast as the writer goes) for S seconds, instead of the claims and heartbeats; sign
+// it with --key (another key) or --tamper so every sample is forged. Prints one JSON line
+// {"flood_written": N, "seconds": T, "write_errors": E} and exits 0 (no acknowledgements).
 // Exit codes: 0 sent and acknowledged, 1 no Keel matched or not acknowledged, 2 usage,
 // 3 bad key file, 4 DDS failure.
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -76,6 +82,8 @@ int main(int argc, char** argv) {
   double heartbeat_for = 0, wait_s = 10;
   bool tamper = false;
   uint32_t domain = 0;
+  double flood_rate = -1, flood_for = 0;
+  double heartbeat_hz = 10;
   app.add_option("--key-file", key_file, "Crew key file (kernel/crew/README.md)");
   app.add_option("--key", key_hex, "Sign with this AES-128 key (32 hex digits) instead");
   app.add_option("--station", station, "Station id (1..253)")->required()->check(CLI::Range(1, 253));
@@ -84,10 +92,19 @@ int main(int argc, char** argv) {
   app.add_option("--set", sets, "FIELD=VALUE of the control input (repeatable)");
   app.add_option("--counter", counter, "First freshness counter (default: wall clock in us)");
   app.add_option("--heartbeat-for", heartbeat_for,
-                 "Then send heartbeats for S seconds (2 Hz; SIGINT/SIGTERM ends them early)");
+                 "Then send heartbeats for S seconds (SIGINT/SIGTERM ends them early)");
+  // 10 Hz as the CAN consoles: ten chances per 1 s heartbeat timeout. At 2 Hz a flood that
+  // costs the transport a few lost datagrams (resent by the reliable protocol, late) lost the
+  // helm (issue 15 item 6: a heartbeat arrived 1.1 s late under a 45,000/s flood).
+  app.add_option("--heartbeat-hz", heartbeat_hz, "Heartbeat rate (default 10 Hz, as the CAN consoles)")
+      ->check(CLI::Range(0.5, 100.0));
   app.add_option("--wait", wait_s, "Wait this long for a Keel to match (default 10 s)");
   app.add_flag("--tamper", tamper, "Flip a bit of every MAC (the input must be refused)");
   app.add_option("--domain", domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
+  app.add_option("--flood", flood_rate, "Publish the control input RATE times a second (0: flat out), forged with "
+                                        "--key or --tamper (hostile testing)")
+      ->check(CLI::Range(0.0, 1e7));
+  app.add_option("--flood-for", flood_for, "How long to flood, seconds (default 0)")->check(CLI::Range(0.0, 3600.0));
   keel::app::cli_conventions(app, "keel-panel");
   if (const int rc = keel::app::parse_cli(app, argc, argv, "keel-panel"); rc >= 0) return rc;
   const auto sid = static_cast<crew::StationId>(station);
@@ -202,13 +219,47 @@ int main(int argc, char** argv) {
               << ",\"bytes\":" << n << (tamper ? ",\"tampered\":true" : "") << "}" << std::endl;
     return true;
   };
+  if (flood_rate >= 0) {
+    if (sets.empty()) {
+      std::cerr << "keel-panel: --flood needs a control input (--set)\n";
+      return 2;
+    }
+    crew::CrewMessage m = msgs.back();
+    uint64_t written = 0, errors = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    double elapsed = 0;
+    while (g_stop == 0 && (elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) <
+                              flood_for) {
+      // Paced against the clock: as many as RATE x elapsed allows, then a 1 ms pause.
+      const auto due = flood_rate > 0 ? static_cast<uint64_t>(flood_rate * elapsed) + 1 : written + 256;
+      while (written < due) {
+        m.counter = signer.next_counter();
+        std::array<uint8_t, crew::kWireMaxBytes> buf{};
+        const size_t n = crew::encode_wire(m, signer, buf);
+        if (n == 0) return 4;
+        if (tamper) buf[n - 1] ^= 0x01;
+        if (!pub->publish(std::span<const uint8_t>(buf.data(), n), err)) ++errors;
+        ++written;
+      }
+      if (flood_rate > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // pacing a sender
+    }
+    std::cout << "{\"flood_written\":" << written << ",\"seconds\":" << elapsed << ",\"write_errors\":" << errors
+              << "}" << std::endl;
+    return 0;
+  }
   for (const auto& m : msgs) {
     if (!send(m)) return 4;
   }
   const auto t0 = std::chrono::steady_clock::now();
   while (g_stop == 0 &&
          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < heartbeat_for) {
-    for (int i = 0; i < 10 && g_stop == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // The period in slices of at most 50 ms, so a stop signal is seen at once.
+    const auto next = std::chrono::steady_clock::now() +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(1.0 / heartbeat_hz));
+    while (g_stop == 0 && std::chrono::steady_clock::now() < next) {
+      std::this_thread::sleep_until(std::min(next, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)));
+    }
     if (g_stop != 0) break;
     crew::CrewMessage hb;
     hb.type = crew::MessageType::kHeartbeat;
