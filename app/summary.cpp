@@ -77,8 +77,33 @@ void StatusPrinter::poll(bool final) {
               << std::generic_category().message(alarms_->log_errno.load(std::memory_order_relaxed))
               << "): records are being dropped and counted; the run goes on, the log will replay as partial\n";
   }
-  if (quiet_) return;
   const int64_t now = wall_ns();
+  // DIS sends failing: an alarm at once, even with --quiet (each time it is raised again,
+  // at most once per 10 s).
+  if (alarms_ != nullptr) {
+    const uint64_t raised = alarms_->dis_send_failures.load(std::memory_order_relaxed);
+    if (raised != dis_alarms_shown_ && now - dis_alarm_ns_ >= 10'000'000'000) {
+      dis_alarms_shown_ = raised;
+      dis_alarm_ns_ = now;
+      std::cerr << "keel: ALARM: DIS send failed ("
+                << std::generic_category().message(alarms_->dis_send_errno.load(std::memory_order_relaxed))
+                << "): datagrams are dropped and counted (dis.transport.tx_errors); the run goes on\n";
+    }
+  }
+  // A tick that overran its deadline (read from the status snapshot): an alarm line when
+  // the overrun count grows, at most once per 5 s, even with --quiet.
+  {
+    kernel::StatusSnapshot s;
+    if (k_.status().read(s) != 0 && s.overruns + s.skipped_slots != deadline_misses_shown_ &&
+        now - deadline_alarm_ns_ >= 5'000'000'000) {
+      deadline_misses_shown_ = s.overruns + s.skipped_slots;
+      deadline_alarm_ns_ = now;
+      std::cerr << "keel: ALARM: deadline missed: " << s.overruns << " tick(s) overran, " << s.skipped_slots
+                << " grid slot(s) skipped, worst lateness " << s.max_lateness_ns / 1000
+                << " us; the kernel keeps its grid\n";
+    }
+  }
+  if (quiet_) return;
   if (last_print_ns_ == 0) last_print_ns_ = now;
   if (!final && now - last_print_ns_ < 1'000'000'000) return;
   last_print_ns_ = now;
@@ -508,6 +533,9 @@ std::string summary_json(Topology& topo) {
     if (m.alarms & crew::kAlarmBenchMode) alarms.push_back("bench_mode");
     if (m.alarms & crew::kAlarmNoKeys) alarms.push_back("no_keys");
     if (m.alarms & crew::kAlarmLogWriteFailed) alarms.push_back("log_write_failed");
+    if (m.alarms & crew::kAlarmOwnShipHit) alarms.push_back("own_ship_hit");
+    if (m.alarms & crew::kAlarmDisSendFailed) alarms.push_back("dis_send_failed");
+    if (m.alarms & crew::kAlarmDeadlineMissed) alarms.push_back("deadline_missed");
     c["alarms"] = alarms;
     c["ordered"] = {{"course_deg", m.ordered_course_deg}, {"depth_m", m.ordered_depth_m},
                     {"speed_kn", m.ordered_speed_kn}};

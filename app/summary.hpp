@@ -27,6 +27,10 @@ class StatusPrinter {
   bool quiet_;
   const kernel::IoAlarms* alarms_;
   bool log_alarm_shown_ = false;
+  uint64_t dis_alarms_shown_ = 0;
+  int64_t dis_alarm_ns_ = -10'000'000'000;
+  uint64_t deadline_misses_shown_ = 0;
+  int64_t deadline_alarm_ns_ = -5'000'000'000;
   int64_t last_print_ns_ = 0;
   uint64_t last_events_shown_[kernel::Rejections::kMaxReasons]{};
 };

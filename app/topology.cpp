@@ -53,6 +53,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     if (opt.mode == Mode::kLive) {
       std::string err;
       t->dis_transport_ = net::dis::UdpTransport::open(cfg.dis, err);
+      if (t->dis_transport_) t->dis_transport_->watch_alarms(&t->io_alarms_);
       if (!t->dis_transport_) {
         diag.error("[dis]", 0, "address", err);
         return nullptr;
@@ -215,6 +216,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
                                                            can_tx);
   t->kernel_->add_component(t->can_.get());
   t->crew_->watch_io_alarms(&t->io_alarms_);
+  t->crew_->watch_deadline(&t->kernel_->stats());
   t->kernel_->add_component(t->crew_.get());
   // The own ship: reads the settled control positions in actuate, steps the dynamics and
   // writes ownship_ in step, before anything emits.

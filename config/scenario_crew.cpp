@@ -87,7 +87,15 @@ void read_claims_and_faults(Table& root, ScenarioCrew& out) {
     ScenarioFault f;
     f.line = t.line();
     f.t_s = t.number("t_s", 0.0, 1e7);
-    f.silence_station = static_cast<StationId>(t.integer("silence_station", 1, 253));
+    // Exactly one of: silence_station = N (1..253), inject = "non_finite_state".
+    if (t.has("inject")) {
+      const std::string what = t.string("inject");
+      if (what != "non_finite_state") t.error("inject", "unknown fault '" + what + "', allowed: non_finite_state");
+      if (t.has("silence_station")) t.error("silence_station", "give either silence_station or inject, not both");
+      f.type = FaultType::kNonFiniteState;
+    } else {
+      f.silence_station = static_cast<StationId>(t.integer("silence_station", 1, 253));
+    }
     t.finish();
     out.faults.push_back(f);
   }

@@ -1,7 +1,10 @@
 #include "kernel/vehicle.hpp"
 
+#include "kernel/crew/wire.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace keel::kernel {
 namespace {
@@ -64,7 +67,19 @@ void Vehicle::actuate(const TickContext& ctx) noexcept {
   model_.actuate(state_, orders_, ctx.dt_s);
 }
 
+void Vehicle::on_input(const InputView& in, const TickContext& /*ctx*/) noexcept {
+  if (in.header.kind != InputKind::kFault) return;
+  crew::Fault f;
+  if (crew::decode_fault(in.bytes, f) == crew::DecodeResult::kOk && f.type == crew::FaultType::kNonFiniteState) {
+    inject_non_finite_ = true;  // malformed kFault inputs are the arbiter's to refuse
+  }
+}
+
 void Vehicle::step(const TickContext& ctx) noexcept {
+  if (inject_non_finite_) {
+    inject_non_finite_ = false;
+    if (!fault_) state_.nu[2] = std::numeric_limits<double>::quiet_NaN();  // held: nothing to inject into
+  }
   if (!fault_) {
     (void)model_.update_tanks(state_, orders_, ctx.dt_s);
     // The sea this tick: sampled at mid-tick over the stations (no-op when calm).
@@ -140,6 +155,7 @@ void Vehicle::hash_state(StateHasher& h) const noexcept {
   h.f64(last_eot_);
   h.f64(last_rpm_field_);
   h.boolean(fault_);
+  h.boolean(inject_non_finite_);
   h.u64(fault_events_);
 }
 

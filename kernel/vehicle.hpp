@@ -51,6 +51,10 @@ class Vehicle final : public Component {
           Rejections& rejections, const dynamics::WaveField* waves = nullptr);
 
   [[nodiscard]] std::string_view name() const noexcept override { return "vehicle"; }
+  // kFault v1 kNonFiniteState (a scenario's [[faults]] inject = "non_finite_state"): a NaN
+  // is written into the body velocity before this tick's step, so the step's guard must
+  // catch it (fault injection; logged like every input, so replays inject it too).
+  void on_input(const InputView& in, const TickContext& ctx) noexcept override;
   void actuate(const TickContext& ctx) noexcept override;
   void step(const TickContext& ctx) noexcept override;
   void hash_state(StateHasher& h) const noexcept override;
@@ -76,6 +80,7 @@ class Vehicle final : public Component {
   double last_eot_ = 0, last_rpm_field_ = 0, ordered_rpm_ = 0;
   Eigen::Vector3d last_vel_ned_ = Eigen::Vector3d::Zero();
   bool fault_ = false;
+  bool inject_non_finite_ = false;
   uint64_t fault_events_ = 0;
 };
 

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "kernel/tick_stats.hpp"
+
 namespace keel::kernel::crew {
 namespace {
 constexpr uint8_t kNoSlot = 0xFF;
@@ -178,6 +180,7 @@ void Arbiter::on_input(const InputView& in, const TickContext& ctx) noexcept {
         refuse(r_malformed_, in.header.channel, ctx, "kFault: malformed payload");
         return;
       }
+      if (f.type != FaultType::kSilenceStation) return;  // another part's fault (the vehicle's)
       if (Station* s = station(f.station); s && f.station != kScenarioStation) s->silenced = true;
       return;
     }
@@ -502,6 +505,15 @@ void Arbiter::emit(const TickContext& ctx) noexcept {
   if (!cfg_.keys_loaded) alarms |= kAlarmNoKeys;
   // I/O alarms are shown, never hashed (the master state is not part of the state hash).
   if (io_alarms_ != nullptr && io_alarms_->has(kIoAlarmLogWrite)) alarms |= kAlarmLogWriteFailed;
+  if (io_alarms_ != nullptr && io_alarms_->has(kIoAlarmDisSend)) alarms |= kAlarmDisSendFailed;
+  if (deadline_stats_ != nullptr) {
+    const uint64_t misses = deadline_stats_->overruns + deadline_stats_->skipped_slots;
+    if (misses != deadline_misses_seen_) {
+      deadline_misses_seen_ = misses;
+      deadline_missed_ns_ = ctx.sim_time_ns;
+    }
+    if (deadline_missed_ns_ >= 0 && ctx.sim_time_ns - deadline_missed_ns_ <= hold_ns) alarms |= kAlarmDeadlineMissed;
+  }
   if (weapons_readout_ != nullptr && (weapons_readout_->alarms & weapons::kAlarmOwnShipHit) != 0) {
     alarms |= kAlarmOwnShipHit;
   }

@@ -9,7 +9,8 @@
 //    station's key (verify_full), then handled as below.
 //  - kOrder v1, kClaim v1: scenario/CLI, station 0 only (refused as crew.unauthenticated from
 //    any other station unless bench mode).
-//  - kFault v1: silence_station N: every later input from N is dropped (crew.silenced), as if
+//  - kFault v1 (other fault types belong to other parts: ignored here):
+//    silence_station N: every later input from N is dropped (crew.silenced), as if
 //    its link were cut; its heartbeat then times out on the simulated clock.
 //  - submit(): messages other transports (CAN) decoded and verified in their own on_input.
 // Outputs:
@@ -58,6 +59,10 @@
 #include "kernel/ownship.hpp"
 #include "kernel/rejections.hpp"
 #include "kernel/spsc_ring.hpp"
+
+namespace keel::kernel {
+struct TickStats;  // kernel/tick_stats.hpp (not included: its Phase would clash in users)
+}
 
 namespace keel::kernel::crew {
 
@@ -116,6 +121,10 @@ class Arbiter final : public Component {
   [[nodiscard]] const MasterState& last_master() const noexcept { return master_; }
   // Configure: I/O alarms to show in the master state (kAlarmLogWriteFailed); may be null.
   void watch_io_alarms(const IoAlarms* a) noexcept { io_alarms_ = a; }
+  // Configure: the kernel's deadline statistics (read in emit, on the kernel thread): a tick
+  // that overran its deadline raises kAlarmDeadlineMissed for alarm_hold_s of simulated
+  // time. Wall-clock facts: shown in the master state, never hashed; may be null.
+  void watch_deadline(const TickStats* s) noexcept { deadline_stats_ = s; }
   [[nodiscard]] uint64_t stations_lost() const noexcept { return stations_lost_; }
   [[nodiscard]] uint64_t handovers() const noexcept { return handovers_; }
   // Relief requests that expired before the holder released the role.
@@ -135,6 +144,9 @@ class Arbiter final : public Component {
 
  private:
   const IoAlarms* io_alarms_ = nullptr;
+  const TickStats* deadline_stats_ = nullptr;
+  uint64_t deadline_misses_seen_ = 0;   // overruns + skipped slots last seen (not hashed)
+  int64_t deadline_missed_ns_ = -1;     // simulated time of the last new miss (not hashed)
   [[nodiscard]] RangeOutcome range(Field f, double v, double& out) const noexcept {
     const auto i = static_cast<size_t>(f);
     return apply_range(f, v, out, range_min_[i], range_max_[i]);

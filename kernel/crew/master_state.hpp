@@ -28,6 +28,8 @@ enum Alarm : uint32_t {
   kAlarmNoKeys = 1u << 4,            // no key file: only the scenario station can act
   kAlarmLogWriteFailed = 1u << 5,    // the input log cannot be written (an I/O alarm, not hashed)
   kAlarmOwnShipHit = 1u << 6,        // a Detonation within lethal range of the own ship (kernel/weapons)
+  kAlarmDisSendFailed = 1u << 7,     // DIS datagrams cannot be sent (an I/O alarm, not hashed)
+  kAlarmDeadlineMissed = 1u << 8,    // a tick overran its deadline in the last alarm_hold_s (wall clock, not hashed)
 };
 
 struct StationStatus {

@@ -65,8 +65,10 @@ bool build_crew_inputs(const ScenarioCrew& sc, const CrewConfig& crew, double du
   }
   for (const auto& f : sc.faults) {
     TimedInput ti{to_ns(f.t_s), InputKind::kFault, std::vector<uint8_t>(3)};
-    ti.bytes.resize(encode_fault(Fault{FaultType::kSilenceStation, f.silence_station}, ti.bytes));
+    const StationId st = f.type == FaultType::kSilenceStation ? f.silence_station : kScenarioStation;
+    ti.bytes.resize(encode_fault(Fault{f.type, st}, ti.bytes));
     out.push_back(std::move(ti));
+    if (f.type != FaultType::kSilenceStation) continue;
     auto it = silence_ns.find(f.silence_station);
     if (it == silence_ns.end() || to_ns(f.t_s) < it->second) silence_ns[f.silence_station] = to_ns(f.t_s);
   }

@@ -14,6 +14,8 @@
 //   [[faults]]
 //   t_s = 120
 //   silence_station = 1        # the station's heartbeats and messages stop
+//   # or: inject = "non_finite_state"   a NaN into the own ship's dynamics (test only:
+//   #     the vehicle's guard must catch it, hold the boat and raise the alarm)
 //
 // Station 0's orders and claims become kOrder v1 / kClaim v1 inputs (trusted, internal).
 // Every other station's become crew wire v1 messages (kControlInput) signed with that
@@ -63,7 +65,8 @@ struct ScenarioClaim {
 struct ScenarioFault {
   double t_s = 0;
   uint32_t line = 0;
-  StationId silence_station = kNoStation;
+  StationId silence_station = kNoStation;  // kSilenceStation only
+  FaultType type = FaultType::kSilenceStation;
 };
 
 struct ScenarioCrew {

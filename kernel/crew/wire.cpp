@@ -207,8 +207,8 @@ size_t encode_claim(const CrewMessage& msg, std::span<uint8_t> out) noexcept {
 }
 
 DecodeResult decode_fault(std::span<const uint8_t> bytes, Fault& f) noexcept {
-  if (bytes.size() != 3 || bytes[0] != 1 || bytes[1] != 1) return DecodeResult::kMalformed;
-  f.type = FaultType::kSilenceStation;
+  if (bytes.size() != 3 || bytes[0] != 1 || (bytes[1] != 1 && bytes[1] != 2)) return DecodeResult::kMalformed;
+  f.type = static_cast<FaultType>(bytes[1]);
   f.station = bytes[2];
   return DecodeResult::kOk;
 }

@@ -21,7 +21,8 @@
 // 3. kClaim v1 (scenario station 0 only unless bench mode):
 //      u8 version=1, u8 station, u8 op (2 claim, 3 release, 5 assign), u8 count,
 //      count x u8 role, [u8 target station for assign]
-// 4. kFault v1: u8 version=1, u8 fault (1 = silence station), u8 station
+// 4. kFault v1: u8 version=1, u8 fault, u8 station: fault 1 = silence that station (the
+//    arbiter's), 2 = a non-finite value into the own ship's dynamics (the vehicle's; station 0)
 //
 // Decoding never allocates; a malformed message is refused with crew.malformed.
 #pragma once
@@ -93,7 +94,7 @@ enum class DecodeResult : uint8_t { kOk = 0, kMalformed };
 [[nodiscard]] DecodeResult decode_claim(std::span<const uint8_t> bytes, CrewMessage& msg) noexcept;
 [[nodiscard]] size_t encode_claim(const CrewMessage& msg, std::span<uint8_t> out) noexcept;
 
-enum class FaultType : uint8_t { kSilenceStation = 1 };
+enum class FaultType : uint8_t { kSilenceStation = 1, kNonFiniteState = 2 };
 struct Fault {
   FaultType type = FaultType::kSilenceStation;
   StationId station = 0;

@@ -64,7 +64,9 @@ void fill_master_state(const kernel::crew::MasterState& s, MasterStateMsg& o) no
                     crew::kAlarmBenchMode == keel_msgs_msg_MasterState_Constants_ALARM_BENCH_MODE &&
                     crew::kAlarmNoKeys == keel_msgs_msg_MasterState_Constants_ALARM_NO_KEYS &&
                     crew::kAlarmLogWriteFailed == keel_msgs_msg_MasterState_Constants_ALARM_LOG_WRITE_FAILED &&
-                    crew::kAlarmOwnShipHit == keel_msgs_msg_MasterState_Constants_ALARM_OWN_SHIP_HIT,
+                    crew::kAlarmOwnShipHit == keel_msgs_msg_MasterState_Constants_ALARM_OWN_SHIP_HIT &&
+                    crew::kAlarmDisSendFailed == keel_msgs_msg_MasterState_Constants_ALARM_DIS_SEND_FAILED &&
+                    crew::kAlarmDeadlineMissed == keel_msgs_msg_MasterState_Constants_ALARM_DEADLINE_MISSED,
                 "alarm bits");
   o.tick = s.tick;
   o.t_sample_ns = s.t_sample_ns;

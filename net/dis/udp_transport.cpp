@@ -230,22 +230,33 @@ void UdpTransport::tx_loop() noexcept {
     uint64_t v = 0;
     [[maybe_unused]] const ssize_t r = ::read(tx_wake_fd_, &v, sizeof v);  // reset (non-blocking)
     while (tx_.pop(d)) {
-      const ssize_t n = ::sendto(fd_, d.bytes.data(), d.size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to),
-                                 sizeof to);
-      if (n < 0) {
-        tx_errors_.fetch_add(1, std::memory_order_relaxed);
-        last_errno_.store(errno, std::memory_order_relaxed);
-      } else {
-        tx_datagrams_.fetch_add(1, std::memory_order_relaxed);
-      }
+      note_tx(::sendto(fd_, d.bytes.data(), d.size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to), sizeof to));
     }
   }
   while (tx_.pop(d)) {  // flush what the kernel queued before the stop
-    if (::sendto(fd_, d.bytes.data(), d.size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to), sizeof to) >= 0) {
-      tx_datagrams_.fetch_add(1, std::memory_order_relaxed);
-    } else {
-      tx_errors_.fetch_add(1, std::memory_order_relaxed);
+    note_tx(::sendto(fd_, d.bytes.data(), d.size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to), sizeof to));
+  }
+}
+
+// A failed send (EACCES, ENETUNREACH, EHOSTUNREACH, ENOBUFS...) loses that datagram only: it
+// is counted, the alarm is raised, and the thread goes on with the next one (never retries,
+// never blocks: MSG_DONTWAIT). The next datagram sent clears the alarm.
+void UdpTransport::note_tx(ssize_t n) noexcept {
+  if (n < 0) {
+    const int e = errno;
+    tx_errors_.fetch_add(1, std::memory_order_relaxed);
+    last_errno_.store(e, std::memory_order_relaxed);
+    if (alarms_ != nullptr) {
+      alarms_->dis_send_errno.store(e, std::memory_order_relaxed);
+      if ((alarms_->bits.fetch_or(kernel::kIoAlarmDisSend, std::memory_order_relaxed) & kernel::kIoAlarmDisSend) == 0) {
+        alarms_->dis_send_failures.fetch_add(1, std::memory_order_relaxed);
+      }
     }
+    return;
+  }
+  tx_datagrams_.fetch_add(1, std::memory_order_relaxed);
+  if (alarms_ != nullptr && alarms_->has(kernel::kIoAlarmDisSend)) {
+    alarms_->bits.fetch_and(~static_cast<uint32_t>(kernel::kIoAlarmDisSend), std::memory_order_relaxed);
   }
 }
 

@@ -22,6 +22,7 @@
 #include <string>
 #include <thread>
 
+#include "kernel/io_alarms.hpp"
 #include "kernel/input.hpp"
 #include "kernel/spsc_ring.hpp"
 #include "net/dis/config.hpp"
@@ -71,6 +72,9 @@ class UdpTransport final : public DatagramSink {
   UdpTransport(const UdpTransport&) = delete;
   UdpTransport& operator=(const UdpTransport&) = delete;
 
+  // Configure (before start): the send thread raises kIoAlarmDisSend on a failed send and
+  // clears it on the next datagram sent; may be null.
+  void watch_alarms(kernel::IoAlarms* a) noexcept { alarms_ = a; }
   void start();  // spawns the I/O threads (configure phase)
   void stop() noexcept;
 
@@ -87,6 +91,7 @@ class UdpTransport final : public DatagramSink {
   UdpTransport() = default;
   void rx_loop() noexcept;
   void tx_loop() noexcept;
+  void note_tx(ssize_t n) noexcept;  // send thread: counts one send's result
 
   int fd_ = -1;
   int tx_wake_fd_ = -1;  // eventfd: the kernel thread wrote a PDU (read by the send thread)
@@ -104,6 +109,7 @@ class UdpTransport final : public DatagramSink {
   std::atomic<uint64_t> rx_datagrams_{0}, rx_ring_drops_{0}, rx_oversize_{0}, rx_socket_drops_{0}, rx_errors_{0};
   std::atomic<uint64_t> tx_datagrams_{0}, tx_ring_drops_{0}, tx_errors_{0};
   std::atomic<int> last_errno_{0};
+  kernel::IoAlarms* alarms_ = nullptr;
 };
 
 // The InputSource that moves received datagrams into the tick (kind kDisPdu, channel 0), at
