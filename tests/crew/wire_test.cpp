@@ -135,4 +135,10 @@ TEST(CrewWire, OrderClaimFaultRoundTrip) {
   n = encode_fault(f, b);
   CHECK(decode_fault(std::span<const uint8_t>(b.data(), n), g) == DecodeResult::kOk);
   LONGS_EQUAL(5, g.station);
+  CHECK(g.type == FaultType::kSilenceStation);
+  n = encode_fault(Fault{FaultType::kNonFiniteState, 0}, b);
+  CHECK(decode_fault(std::span<const uint8_t>(b.data(), n), g) == DecodeResult::kOk);
+  CHECK(g.type == FaultType::kNonFiniteState);
+  b[1] = 3;  // no such fault
+  CHECK(decode_fault(std::span<const uint8_t>(b.data(), n), g) == DecodeResult::kMalformed);
 }
