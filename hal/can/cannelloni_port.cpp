@@ -269,9 +269,12 @@ size_t CannelloniPort::receive(std::span<RxFrame> out) noexcept {
         cannelloni_decode({buf_->rx[i].data(), m.msg_len}, {buf_->decoded.data(), buf_->decoded.size()});
     if (!d.ok) counters_.rx_malformed.fetch_add(1, std::memory_order_relaxed);
     if (d.frames == 0 && !d.ok) continue;
-    if (rx_seq_valid_ && d.seq != rx_seq_next_) {
+    // A datagram after kSeqResyncNs of silence starts a new sequence: a restarted peer (or
+    // gateway) counts from its own start, and what a gone peer never sent is no gap.
+    if (rx_seq_valid_ && d.seq != rx_seq_next_ && t - rx_last_ns_ < kSeqResyncNs) {
       counters_.rx_seq_gaps.fetch_add(static_cast<uint8_t>(d.seq - rx_seq_next_), std::memory_order_relaxed);
     }
+    rx_last_ns_ = t;
     rx_seq_valid_ = true;
     rx_seq_next_ = static_cast<uint8_t>(d.seq + 1);
     pending_n_ = 0;

@@ -68,6 +68,8 @@ class CannelloniPort final : public CanPort {
   uint32_t last_ovfl_ = 0;
   bool rx_seq_valid_ = false;
   uint8_t rx_seq_next_ = 0;
+  int64_t rx_last_ns_ = 0;                                  // receive time of the last datagram
+  static constexpr int64_t kSeqResyncNs = 1'000'000'000;   // silence after which seq restarts
   std::vector<CanFilter> filters_;
   Buffers* buf_ = nullptr;
   // Frames of a datagram that did not fit in the caller's span, handed out next call.

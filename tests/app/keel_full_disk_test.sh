@@ -22,7 +22,7 @@ if [[ -z ${KEEL_FULLDISK_NS:-} ]]; then
   done
   skip_all "no user+mount namespace here (unshare -rmn): cannot mount a small tmpfs"
 fi
-plan 9
+plan 11
 echo "# in a private network and mount namespace"
 T=$(mktemp -d /tmp/keel-full-disk.XXXXXX)
 pids=()
@@ -60,7 +60,8 @@ for _ in $(seq 100); do grep -q "dds on domain" "$T/run.err" 2>/dev/null && [[ -
 # Both listeners have a sample from before the disk fills (DDS discovery can take seconds).
 for _ in $(seq 80); do [[ -s $T/health.jsonl && -s $T/master.jsonl ]] && break; sleep 0.1; done
 check "health and master state arrive before the disk fills" test -s "$T/health.jsonl" -a -s "$T/master.jsonl"
-# Fill the disk while keel runs.
+# Fill the disk while keel runs; the tick reached just before it (health), for the replay.
+tick_before=$($py -c 'import json,sys; print(max([json.loads(l).get("tick", 0) for l in open(sys.argv[1]) if l.strip()] or [0]))' "$T/health.jsonl" 2>/dev/null)
 dd if=/dev/zero of="$T/disk/fill" bs=64k 2>/dev/null
 alarm_while_running=no
 for _ in $(seq 100); do
@@ -91,6 +92,10 @@ ok(s.get('log_write_failed') is True and s.get('log_dropped_records', 0) > 0,
    'summary: log_write_failed, log_dropped_records %s > 0' % s.get('log_dropped_records'))
 ok(s.get("ticks") == 600 and abs(s.get("sim_time_s", 0) - 12.0) < 1e-9,
    'the run kept its deadline: all 600 ticks, 12 s simulated (%s, %s)' % (s.get('ticks'), s.get('sim_time_s')))
+# Wide bounds (a shared machine, no SCHED_FIFO here): the failing disk never stalls the kernel.
+ok(s.get("overruns", 1 << 60) <= 12 and s.get("skipped_slots", 1 << 60) <= 2 and s.get("max_lateness_us", 1 << 60) < 250000,
+   'the failing disk never stalled the kernel: overruns %s <= 12, skipped slots %s <= 2, max lateness %s us < 250 ms' %
+   (s.get('overruns'), s.get('skipped_slots'), s.get('max_lateness_us')))
 ok('log_write_failed' in s.get('crew', {}).get('alarms', []), 'summary crew alarms include log_write_failed')
 health = [json.loads(l) for l in open(T + '/health.jsonl') if l.strip()]
 bad = [h for h in health if h.get('log_write_failed')]
@@ -108,3 +113,6 @@ rm -f "$T/disk/fill"
 rc=$?
 got=$($py -c "import json,sys; d=json.loads(open(sys.argv[1]).read().strip().splitlines()[-1]); print(d['replay_partial'], d['replay_diverged'])" "$T/replay.json" 2>/dev/null)
 check "the log written up to the full disk replays, partial, not diverged (rc $rc: $got)" test $rc -eq 0 -a "$got" = "True False"
+replayed=$($py -c "import json,sys; print(json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])['ticks'])" "$T/replay.json" 2>/dev/null)
+check "nothing logged before the disk filled is lost: the replay covers $replayed ticks >= the $tick_before reached before" \
+  test "${replayed:-0}" -ge "${tick_before:-999999}" -a "${tick_before:-0}" -gt 0

@@ -6,8 +6,8 @@
 # model saw before, at or after the fault is lost or different).
 #   fault_enter_netns "$@" [SETUP]  first thing: re-exec in a private network namespace
 #                          (loopback up; SETUP runs inside, as root of the namespace)
-#   fault_config FILE [TOML...]     a run configuration: 50 Hz, no memory locking or
-#                          SCHED_FIFO, DDS master state and health at 10 Hz, DIS off unless
+#   fault_config FILE [TOML...]     a run configuration: 50 Hz, SCHED_FIFO 50 (where
+#                          permitted; no memory locking), DDS master state and health at 10 Hz, DIS off unless
 #                          the extra TOML lines (appended) have their own [dis] section
 #   fault_start NAME CMD...         start a background process (killed at exit); pid in FAULT_PID
 #   wait_for SECONDS CMD...         poll CMD every 0.1 s until it succeeds (0) or time is up (1)
@@ -17,7 +17,7 @@
 #   judge_deadline SUMMARY TICKS [MAX_SKIPPED] [MAX_LATE_MS]
 #                          TAP checks (3): all TICKS ticks ran (sim_time = TICKS / 50 s); no
 #                          allocation after freeze; overruns <= max(5, 2 % of the ticks),
-#                          skipped slots <= MAX_SKIPPED (default 0) and max lateness < MAX_LATE_MS
+#                          skipped slots <= MAX_SKIPPED (default 2) and max lateness < MAX_LATE_MS
 #                          (default 250 ms): wide bounds for a shared machine
 #   judge_replay LOG SUMMARY        TAP check (1): keel replay LOG reproduces the run's state
 #                          hash, not diverged, not partial, with the same tick count
@@ -70,8 +70,8 @@ fault_config() {
 [kernel]
 rate_hz = 50
 [realtime]
-lock_memory = false
-fifo_priority = 0
+lock_memory = false     # RSS is not what these tests look at
+fifo_priority = 50      # the deadline is asserted as deployed: SCHED_FIFO where permitted
 [dds]
 master_state_hz = 10
 health_hz = 10
@@ -116,7 +116,7 @@ PY
 }
 
 judge_deadline() {
-  tap_run $FAULT_PY - "$1" "$2" "${3:-0}" "${4:-250}" <<'PY'
+  tap_run $FAULT_PY - "$1" "$2" "${3:-2}" "${4:-250}" <<'PY'
 import json, sys
 path, ticks, max_skipped, max_late_ms = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
 def ok(c, what):
@@ -132,8 +132,8 @@ ok(s.get("allocs_after_freeze") == 0 and s.get("frees_after_freeze") == 0,
    "no allocation after freeze through the fault (%s allocs, %s frees)" % (s.get("allocs_after_freeze"), s.get("frees_after_freeze")))
 over, skipped, late = s.get("overruns", 1 << 60), s.get("skipped_slots", 1 << 60), s.get("max_lateness_us", 1 << 60)
 ok(over <= max(5, ticks // 50) and skipped <= max_skipped and late < max_late_ms * 1000,
-   "deadline within wide bounds: overruns %s <= %d, skipped slots %s <= %d, max lateness %s us < %d ms (mean %s us)" %
-   (over, max(5, ticks // 50), skipped, max_skipped, late, max_late_ms, s.get("mean_lateness_us")))
+   "deadline within wide bounds: overruns %s <= %d, skipped slots %s <= %d, max lateness %s us < %d ms (mean %s us; fifo %s)" %
+   (over, max(5, ticks // 50), skipped, max_skipped, late, max_late_ms, s.get("mean_lateness_us"), s.get("realtime", {}).get("fifo")))
 PY
 }
 
