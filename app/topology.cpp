@@ -123,6 +123,12 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
         e.after_timed = tr.after_timed;
         e.armed_at_ns = static_cast<int64_t>(std::llround(tr.armed_at_s * 1e9));
         e.bytes = config::encode_scenario_order(tr.order);
+        // Its events (a button) released one tick after it fires, as for timed orders above.
+        config::ScenarioOrder release;
+        for (const auto& [f, v] : tr.order.fields) {
+          if (kernel::kFields[static_cast<size_t>(f)].kind == kernel::FieldKind::kEvent) release.fields.push_back({f, 0.0});
+        }
+        if (!release.fields.empty()) e.release = config::encode_scenario_order(release);
         chain.push_back(std::move(e));
       }
       t->sources_.push_back(std::make_unique<kernel::TriggeredSource>(std::move(chain), t->ownship_));

@@ -27,6 +27,10 @@
 //   heading_change_deg   heading minus the heading at the start, unwrapped (540 = 1.5 turns)
 //   pitch_deg, depth_m, depth_change_m (from the start), speed_mps, yaw_rate_dps
 //   after_s              seconds after the previous entry fired (always "reached")
+// An event field (periscope_mark = true, torpedo_fire, solution_send, ...) is a button: a
+// timed order's is released one tick later (app/topology.cpp), a triggered order's one tick
+// after it fired (kernel/triggered_source.hpp), so each such order acts once and the next
+// acts again (a triggered press due while the previous release is pending waits a tick).
 //
 // Each [[orders]] entry becomes one kOrder v1 input (station 0, no role) that a scenario
 // InputSource pushes in the drain phase of the first tick starting at or after t_s; it is

@@ -4,6 +4,13 @@
 // of the previous tick) has reached its value, crossing it from the side it was on when
 // armed. The pushed bytes are ordinary kOrder inputs: logged and arbitrated like any other,
 // so a replay takes them from the input log and never evaluates a condition.
+//
+// Events (periscope_mark, torpedo_fire, solution_send, ...: FieldKind::kEvent) act on a
+// rising edge, as a console's button does. An entry that sets one carries `release` (the
+// same fields back to 0), pushed in the first tick after the entry fired, as the topology
+// releases a timed order's events one tick later; until the release is in, no other entry
+// with a release fires (its press would be no edge), so each event order acts once and the
+// next acts again: at the earliest two ticks later. Entries without events are not held.
 // Built at configure (allocates then); poll() never allocates, blocks or throws.
 #pragma once
 
@@ -34,14 +41,24 @@ class TriggeredSource final : public InputSource {
     bool after_timed = false;  // armed at armed_at_ns (the entry before it was timed)
     int64_t armed_at_ns = 0;
     std::vector<uint8_t> bytes;
+    std::vector<uint8_t> release;  // the entry's event fields back to 0 (empty: no event)
   };
   TriggeredSource(std::vector<Entry> entries, const OwnShip& own, uint8_t channel = 0)
       : entries_(std::move(entries)), own_(own), channel_(channel) {}
 
   void poll(uint64_t /*tick*/, int64_t sim_time_ns, InputBatch& batch) noexcept override {
     track();
+    bool released_now = false;
+    if (pending_release_ != nullptr && sim_time_ns > fired_ns_) {  // the tick after the press
+      if (batch.push(InputKind::kOrder, channel_, sim_time_ns, *pending_release_) != Status::kOk) return;
+      pending_release_ = nullptr;
+      released_now = true;
+      ++releases_;
+    }
     while (next_ < entries_.size()) {
       const Entry& e = entries_[next_];
+      // A press waits for the release before it (in, and a tick old).
+      if (!e.release.empty() && (pending_release_ != nullptr || released_now)) return;
       if (!armed_) {
         if (e.after_timed && sim_time_ns < e.armed_at_ns) return;
         armed_ = true;
@@ -55,10 +72,14 @@ class TriggeredSource final : public InputSource {
       ++next_;
       armed_ = false;
       fired_ns_ = sim_time_ns;
+      if (!e.release.empty()) pending_release_ = &e.release;
     }
   }
-  [[nodiscard]] bool exhausted() const noexcept override { return next_ >= entries_.size(); }
+  [[nodiscard]] bool exhausted() const noexcept override {
+    return next_ >= entries_.size() && pending_release_ == nullptr;
+  }
   [[nodiscard]] size_t fired() const noexcept { return next_; }
+  [[nodiscard]] size_t releases() const noexcept { return releases_; }
 
  private:
   static constexpr double kPi = 3.14159265358979323846;
@@ -98,6 +119,8 @@ class TriggeredSource final : public InputSource {
   bool armed_ = false;
   bool side_ = false;  // the quantity was >= the value when armed
   int64_t armed_ns_ = 0, fired_ns_ = 0;
+  const std::vector<uint8_t>* pending_release_ = nullptr;  // into entries_ (never resized after build)
+  size_t releases_ = 0;
   bool started_ = false;
   double start_heading_rad_ = 0, last_heading_rad_ = 0, change_rad_ = 0, start_depth_m_ = 0;
 };

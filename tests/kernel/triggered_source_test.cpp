@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "config/scenario.hpp"
 #include "kernel/triggered_source.hpp"
@@ -91,6 +92,67 @@ TEST(TriggeredSource, ArmingTimeAndAfterSeconds) {
   CHECK_EQUAL(1u, r.poll(20));
   CHECK_EQUAL(0u, r.poll(49.9));
   CHECK_EQUAL(1u, r.poll(50));
+  CHECK(r.src->exhausted());
+}
+
+// An entry that presses an event carries its release: pushed in the next tick, so the field
+// goes 1 -> 0 and the next press is a rising edge again. A press due while a release is
+// pending (or pushed in this tick) waits for the following tick; entries without events
+// are never held.
+TEST(TriggeredSource, AnEventIsReleasedTheTickAfterItFiresAndTheNextPressActsAgain) {
+  auto press = [](uint8_t tag, double after_s) {
+    auto e = entry(kernel::Trigger::kAfterS, after_s, tag);
+    e.release = {static_cast<uint8_t>(100 + tag)};
+    return e;
+  };
+  auto a = press(1, 0);
+  a.after_timed = true;
+  a.armed_at_ns = 1'000'000'000;
+  // 1: a press at 1 s; 2: a press due at once (after_s 0); 3: a plain order due at once;
+  // 4: a press 5 s after 3.
+  Rig r({a, press(2, 0), entry(kernel::Trigger::kAfterS, 0, 3), press(4, 5)});
+  auto tags = [&] {
+    std::vector<int> t;
+    for (size_t i = 0; i < r.batch->size(); ++i) t.push_back((*r.batch)[i].bytes[0]);
+    return t;
+  };
+  CHECK_EQUAL(0u, r.poll(0.9));
+  CHECK_EQUAL(1u, r.poll(1.0));  // press 1; press 2 waits for its release
+  CHECK(tags() == std::vector<int>{1});
+  CHECK(!r.src->exhausted());
+  CHECK_EQUAL(1u, r.poll(1.1));  // release 1 (press 2 still waits: a tick after the release)
+  CHECK(tags() == std::vector<int>{101});
+  CHECK_EQUAL(2u, r.poll(1.2));  // press 2, and the plain order 3 in the same tick
+  CHECK(tags() == (std::vector<int>{2, 3}));
+  CHECK_EQUAL(1u, r.poll(1.3));  // release 2
+  CHECK(tags() == std::vector<int>{102});
+  CHECK_EQUAL(0u, r.poll(6.1));  // 4 is due 5 s after 3 (fired at 1.2)
+  CHECK_EQUAL(1u, r.poll(6.2));
+  CHECK(tags() == std::vector<int>{4});
+  CHECK(!r.src->exhausted());  // its release is still to come
+  CHECK_EQUAL(1u, r.poll(6.3));
+  CHECK(tags() == std::vector<int>{104});
+  CHECK(r.src->exhausted());
+  CHECK_EQUAL(0u, r.poll(6.4));
+  LONGS_EQUAL(4, r.src->fired());
+  LONGS_EQUAL(3, r.src->releases());
+}
+
+// A full batch: the release waits for room, and nothing after it jumps the queue.
+TEST(TriggeredSource, AReleaseRefusedByAFullBatchIsPushedNextTick) {
+  auto e = entry(kernel::Trigger::kAfterS, 0, 1);
+  e.after_timed = true;
+  e.release = {101};
+  Rig r({e, entry(kernel::Trigger::kAfterS, 0, 2)});
+  CHECK_EQUAL(2u, r.poll(0));  // press 1, and 2 (no event: not held) in the same tick
+  LONGS_EQUAL(2, r.src->fired());
+  r.batch->clear(0);
+  while (r.batch->push(kernel::InputKind::kOrder, 9, 0, std::vector<uint8_t>{0}) == keel::Status::kOk) {
+  }
+  r.src->poll(0, 100'000'000, *r.batch);  // full: the release stays pending
+  CHECK(!r.src->exhausted());
+  CHECK_EQUAL(1u, r.poll(0.2));
+  BYTES_EQUAL(101, (*r.batch)[0].bytes[0]);
   CHECK(r.src->exhausted());
 }
 
