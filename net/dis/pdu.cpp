@@ -186,61 +186,112 @@ Error decode_header(std::span<const uint8_t> in, Header& h) noexcept {
 
 // ---- Entity State ----------------------------------------------------------------------
 
+// The fixed part is written and read with unchecked cursors after one size check (the
+// PDU every entity sends every few seconds, and every remote entity's: make bench).
+template <typename W>
+void put_es_vec(W& w, const Vec3f& v) noexcept {
+  w.f32(v.x);
+  w.f32(v.y);
+  w.f32(v.z);
+}
+template <typename R>
+void get_es_vec(R& r, Vec3f& v) noexcept {
+  v.x = r.f32();
+  v.y = r.f32();
+  v.z = r.f32();
+}
+
 size_t encode(const EntityState& p, std::span<uint8_t> out) noexcept {
   if (p.params.size() != kParamSize * p.param_count) return 0;
   const size_t size = kEntityStateSize + kParamSize * p.param_count;
-  Writer w(out);
-  put_header(w, p.header, PduType::kEntityState, Family::kEntityInfo);
-  put(w, p.id);
+  if (out.size() < size || size > kMaxPduBytes) return 0;
+  RawWriter w(out.data());
+  const Header& h = p.header;
+  w.u8(h.version);
+  w.u8(h.exercise);
+  w.u8(static_cast<uint8_t>(PduType::kEntityState));
+  w.u8(static_cast<uint8_t>(Family::kEntityInfo));
+  w.u32(h.timestamp);
+  w.u16(static_cast<uint16_t>(size));
+  if (h.version >= 7) {
+    w.u8(h.status);
+    w.u8(0);
+  } else {
+    w.u16(0);
+  }
+  w.u16(p.id.site);
+  w.u16(p.id.application);
+  w.u16(p.id.entity);
   w.u8(p.force_id);
   w.u8(p.param_count);
-  put(w, p.type);
-  put(w, p.alt_type);
-  put(w, p.velocity_mps);
-  put(w, p.location_m);
+  for (const EntityType* t : {&p.type, &p.alt_type}) {
+    w.u8(t->kind);
+    w.u8(t->domain);
+    w.u16(t->country);
+    w.u8(t->category);
+    w.u8(t->subcategory);
+    w.u8(t->specific);
+    w.u8(t->extra);
+  }
+  put_es_vec(w, p.velocity_mps);
+  w.f64(p.location_m.x);
+  w.f64(p.location_m.y);
+  w.f64(p.location_m.z);
   w.f32(p.orientation.psi);
   w.f32(p.orientation.theta);
   w.f32(p.orientation.phi);
   w.u32(p.appearance);
   w.u8(p.dr.algorithm);
   w.bytes(p.dr.other.data(), p.dr.other.size());
-  put(w, p.dr.accel_mps2);
-  put(w, p.dr.ang_vel_rps);
+  put_es_vec(w, p.dr.accel_mps2);
+  put_es_vec(w, p.dr.ang_vel_rps);
   w.u8(p.marking.charset);
   const std::string_view m = p.marking.view();  // NUL-padded: nothing after the first NUL
   w.bytes(reinterpret_cast<const uint8_t*>(m.data()), m.size());
   w.zeros(p.marking.chars.size() - m.size());
   w.u32(p.capabilities);
   w.bytes(p.params.data(), p.params.size());
-  return finish(w, size);
+  return w.at() == out.data() + size ? size : 0;
 }
 
 Error decode(std::span<const uint8_t> in, EntityState& p) noexcept {
-  Reader r(in);
-  if (const Error e = begin(in, kEntityStateSize, p.header, r); e != Error::kOk) return e;
-  get(r, p.id);
+  Reader checked(in);
+  if (const Error e = begin(in, kEntityStateSize, p.header, checked); e != Error::kOk) return e;
+  RawReader r(in.data() + kHeaderSize);  // begin(): in.size() >= kEntityStateSize
+  p.id.site = r.u16();
+  p.id.application = r.u16();
+  p.id.entity = r.u16();
   p.force_id = r.u8();
   p.param_count = r.u8();
-  get(r, p.type);
-  get(r, p.alt_type);
-  get(r, p.velocity_mps);
-  get(r, p.location_m);
+  for (EntityType* t : {&p.type, &p.alt_type}) {
+    t->kind = r.u8();
+    t->domain = r.u8();
+    t->country = r.u16();
+    t->category = r.u8();
+    t->subcategory = r.u8();
+    t->specific = r.u8();
+    t->extra = r.u8();
+  }
+  get_es_vec(r, p.velocity_mps);
+  p.location_m.x = r.f64();
+  p.location_m.y = r.f64();
+  p.location_m.z = r.f64();
   p.orientation.psi = r.f32();
   p.orientation.theta = r.f32();
   p.orientation.phi = r.f32();
   p.appearance = r.u32();
   p.dr.algorithm = r.u8();
   r.bytes(p.dr.other.data(), p.dr.other.size());
-  get(r, p.dr.accel_mps2);
-  get(r, p.dr.ang_vel_rps);
+  get_es_vec(r, p.dr.accel_mps2);
+  get_es_vec(r, p.dr.ang_vel_rps);
   p.marking.charset = r.u8();
   r.bytes(reinterpret_cast<uint8_t*>(p.marking.chars.data()), p.marking.chars.size());
   p.capabilities = r.u32();
+  const size_t fixed = static_cast<size_t>(r.at() - in.data());
   const size_t params = kParamSize * p.param_count;
-  if (r.remaining() < params) return Error::kCountOverrun;
-  if (r.remaining() > params) return Error::kLengthMismatch;
-  p.params = r.view(params);
-  if (!r.ok()) return Error::kTruncated;
+  if (in.size() - fixed < params) return Error::kCountOverrun;
+  if (in.size() - fixed > params) return Error::kLengthMismatch;
+  p.params = in.subspan(fixed, params);
   if (!finite(p.location_m) || !finite(p.velocity_mps) || !std::isfinite(p.orientation.psi) ||
       !std::isfinite(p.orientation.theta) || !std::isfinite(p.orientation.phi) ||
       !finite(p.dr.accel_mps2) || !finite(p.dr.ang_vel_rps)) {
