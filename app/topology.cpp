@@ -53,6 +53,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     if (opt.mode == Mode::kLive) {
       std::string err;
       t->dis_transport_ = net::dis::UdpTransport::open(cfg.dis, err);
+      if (t->dis_transport_) t->dis_transport_->watch_alarms(&t->io_alarms_);
       if (!t->dis_transport_) {
         diag.error("[dis]", 0, "address", err);
         return nullptr;
@@ -123,6 +124,12 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
         e.after_timed = tr.after_timed;
         e.armed_at_ns = static_cast<int64_t>(std::llround(tr.armed_at_s * 1e9));
         e.bytes = config::encode_scenario_order(tr.order);
+        // Its events (a button) released one tick after it fires, as for timed orders above.
+        config::ScenarioOrder release;
+        for (const auto& [f, v] : tr.order.fields) {
+          if (kernel::kFields[static_cast<size_t>(f)].kind == kernel::FieldKind::kEvent) release.fields.push_back({f, 0.0});
+        }
+        if (!release.fields.empty()) e.release = config::encode_scenario_order(release);
         chain.push_back(std::move(e));
       }
       t->sources_.push_back(std::make_unique<kernel::TriggeredSource>(std::move(chain), t->ownship_));
@@ -215,6 +222,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
                                                            can_tx);
   t->kernel_->add_component(t->can_.get());
   t->crew_->watch_io_alarms(&t->io_alarms_);
+  t->crew_->watch_deadline(&t->kernel_->stats());
   t->kernel_->add_component(t->crew_.get());
   // The own ship: reads the settled control positions in actuate, steps the dynamics and
   // writes ownship_ in step, before anything emits.
