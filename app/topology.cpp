@@ -271,9 +271,15 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   // Components, in tick order.
   for (auto& c : t->components_) t->kernel_->add_component(c.get());
   if (opt.mode == Mode::kBatch && !opt.csv_path.empty()) {
+    if (opt.csv_forces && !t->vehicle_) {
+      diag.error(opt.csv_path, 0, "",
+                 "--forces: this run has no vehicle dynamics (a scripted own ship or no vehicle), so no forces");
+      return nullptr;
+    }
     std::string err;
     t->csv_ = CsvWriter::open(opt.csv_path, t->ownship_,
-                              static_cast<int64_t>(std::llround(opt.csv_interval_s * 1e9)), err);
+                              static_cast<int64_t>(std::llround(opt.csv_interval_s * 1e9)), err,
+                              opt.csv_forces ? t->vehicle_.get() : nullptr);
     if (!t->csv_) {
       diag.error(opt.csv_path, 0, "", err);
       return nullptr;

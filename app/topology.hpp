@@ -55,6 +55,7 @@ struct RunOptions {
   const config::Scenario* scenario = nullptr;  // kBatch, kLive: timed inputs from a scenario file
   std::string csv_path;                        // kBatch: own-ship CSV output ("" = none)
   double csv_interval_s = 0;                   // 0: a row every tick
+  bool csv_forces = false;                     // kBatch --forces: force columns in the CSV
   std::string tracks_path;                     // kBatch: weapon and contact tracks CSV ("" = none)
   const DemoSetup* demo = nullptr;             // kLive, kBatch: the demo crew on the CAN bus
 };

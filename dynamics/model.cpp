@@ -292,8 +292,8 @@ Vec6 Model::cross_flow(const Vec6& nu) const noexcept {
   return f;
 }
 
-Vec6 Model::forces_at(const Vec6& nu, const Mat3& rot, double depth_m,
-                      const State& held) const noexcept {
+ForceParts Model::parts_at(const Vec6& nu, const Mat3& rot, double depth_m,
+                           const State& held) const noexcept {
   const Coefficients& c = p_.c;
   const double u = nu[0], v = nu[1], w = nu[2], p = nu[3], q = nu[4], r = nu[5];
   const double uau = u * std::fabs(u);
@@ -312,79 +312,80 @@ Vec6 Model::forces_at(const Vec6& nu, const Mat3& rot, double depth_m,
   const double s = p_.speed_per_rpm_mps;
   const double thrust_per = l2_ * c.C_d0 * s * s * 0.5;
 
-  Vec6 f;
-  // Surge.
-  f[0] = l4_ * (c.X_pp * p * p + c.X_qq * q * q + c.X_rr * r * r + c.X_pr * p * r) +
-         l3_ * (c.X_wq * w * q + c.X_vp * v * p + c.X_vr * v * r +
-                u * q * (c.X_uq_delta_bow * db + c.X_uq_delta_stern * ds) +
-                u * r * c.X_ur_delta_rudder * dr) +
-         l2_ * (c.X_vv * v * v + c.X_ww * w * w + u * v * c.X_uv_delta_rudder * dr +
-                u * w * (c.X_uw_delta_bow * db + c.X_uw_delta_stern * ds) +
-                uau * (c.X_uu_delta_b_delta_b * db * db + c.X_uu_delta_s_delta_s * ds * ds +
-                       c.X_uu_delta_r_delta_r * (drb * drb + drs * drs)) +
-                c.X_uu * uau) +
-         thrust_per * (np * std::fabs(np) + ns * std::fabs(ns)) - l2_ * c.C_d0 * uau;
-  // Sway.
-  f[1] = l4_ * (c.Y_pq * p * q + c.Y_qr * q * r) +
+  ForceParts f;
+  // Hull: the hydrodynamic coefficient terms of §2.3 other than the control surfaces, and
+  // the resistance rho/2 L^2 C_d0 u|u|.
+  Vec6& h = f.hull;
+  h[0] = l4_ * (c.X_pp * p * p + c.X_qq * q * q + c.X_rr * r * r + c.X_pr * p * r) +
+         l3_ * (c.X_wq * w * q + c.X_vp * v * p + c.X_vr * v * r) +
+         l2_ * (c.X_vv * v * v + c.X_ww * w * w + c.X_uu * uau) - l2_ * c.C_d0 * uau;
+  h[1] = l4_ * (c.Y_pq * p * q + c.Y_qr * q * r) +
          l3_ * (c.Y_up * u * p + c.Y_ur * u * r + c.Y_vq * v * q + c.Y_wp * w * p +
                 c.Y_wr * w * r + c.Y_uq * u * q) +
-         l2_ * (c.Y_uv * u * v + c.Y_vw * v * w +
-                uau * (c.Y_uu_delta_rb * drb + c.Y_uu_delta_rs * drs) + c.Y_uu * uau +
-                c.Y_uw * u * w);
-  // Heave.
-  f[2] = l4_ * (c.Z_pp * p * p + c.Z_pr * p * r + c.Z_rr * r * r) +
+         l2_ * (c.Y_uv * u * v + c.Y_vw * v * w + c.Y_uu * uau + c.Y_uw * u * w);
+  h[2] = l4_ * (c.Z_pp * p * p + c.Z_pr * p * r + c.Z_rr * r * r) +
          l3_ * (c.Z_uq * u * q + c.Z_vp * v * p + c.Z_vr * v * r + c.Z_up * u * p) +
-         l2_ * (c.Z_uw * u * w + c.Z_vv * v * v + uau * (c.Z_uu_delta_b * db + c.Z_uu_delta_s * ds));
-  // Roll.
-  f[3] = l5_ * (c.K_pq * p * q + c.K_qr * q * r + c.K_pp * p * std::fabs(p) + c.K_p * p) +
+         l2_ * (c.Z_uw * u * w + c.Z_vv * v * v);
+  h[3] = l5_ * (c.K_pq * p * q + c.K_qr * q * r + c.K_pp * p * std::fabs(p) + c.K_p * p) +
          l4_ * (c.K_up * std::fabs(u) * p + c.K_ur * u * r + c.K_vq * v * q + c.K_wp * w * p +
                 c.K_wr * w * r + c.K_uq * u * q) +
-         l3_ * (c.K_uv * u * v + c.K_vw * v * w - 0.5 * uau * c.K_uu_planes * (db + ds) +
-                c.K_uu * uau + c.K_uw * u * w);
-  // Pitch.
-  f[4] = l5_ * (c.M_pp * p * p + c.M_pr * p * r + c.M_rr * r * r + c.M_q * q +
+         l3_ * (c.K_uv * u * v + c.K_vw * v * w + c.K_uu * uau + c.K_uw * u * w);
+  h[4] = l5_ * (c.M_pp * p * p + c.M_pr * p * r + c.M_rr * r * r + c.M_q * q +
                 c.M_qq * q * std::fabs(q)) +
          l4_ * (c.M_uq * u * q + c.M_vp * v * p + c.M_vr * v * r) +
-         l3_ * (c.M_uw * u * w + c.M_vv * v * v +
-                uau * (c.M_uu_delta_bow * db + c.M_uu_delta_stern * ds) + c.M_uu * uau);
-  // Yaw.
-  f[5] = l5_ * (c.N_pq * p * q + c.N_qr * q * r + c.N_r * r + c.N_rr * r * std::fabs(r)) +
+         l3_ * (c.M_uw * u * w + c.M_vv * v * v + c.M_uu * uau);
+  h[5] = l5_ * (c.N_pq * p * q + c.N_qr * q * r + c.N_r * r + c.N_rr * r * std::fabs(r)) +
          l4_ * (c.N_up * u * p + c.N_ur * u * r + c.N_vq * v * q + c.N_wp * w * p +
                 c.N_wr * w * r + c.N_uq * u * q) +
-         l3_ * (c.N_uv * u * v + c.N_vw * v * w + uau * c.N_uu_delta_rb * drb -
-                uau * c.N_uu_delta_rs * drs + c.N_uu * uau + c.N_uw * u * w) -
-         thrust_per * (np * std::fabs(np) * p_.y_port_propeller_m +
-                       ns * std::fabs(ns) * p_.y_stbd_propeller_m);
+         l3_ * (c.N_uv * u * v + c.N_vw * v * w + c.N_uu * uau + c.N_uw * u * w);
 
-  // Propeller-wake terms (Healey & Lienard, reference §2.5), each times epsilon(n), only
-  // for a set that has them (no shipped vehicle: Brutzman's epsilon = 0, and the forces
-  // are then exactly as without them). eu = epsilon u (wake_epsilon_u); Healey's u^2 is
-  // u|u| here, as in the other control terms (the same for u > 0).
+  // Control surfaces.
+  Vec6& k = f.control;
+  k[0] = l3_ * (u * q * (c.X_uq_delta_bow * db + c.X_uq_delta_stern * ds) + u * r * c.X_ur_delta_rudder * dr) +
+         l2_ * (u * v * c.X_uv_delta_rudder * dr + u * w * (c.X_uw_delta_bow * db + c.X_uw_delta_stern * ds) +
+                uau * (c.X_uu_delta_b_delta_b * db * db + c.X_uu_delta_s_delta_s * ds * ds +
+                       c.X_uu_delta_r_delta_r * (drb * drb + drs * drs)));
+  k[1] = l2_ * uau * (c.Y_uu_delta_rb * drb + c.Y_uu_delta_rs * drs);
+  k[2] = l2_ * uau * (c.Z_uu_delta_b * db + c.Z_uu_delta_s * ds);
+  k[3] = l3_ * (-0.5 * uau * c.K_uu_planes * (db + ds));
+  k[4] = l3_ * uau * (c.M_uu_delta_bow * db + c.M_uu_delta_stern * ds);
+  k[5] = l3_ * (uau * c.N_uu_delta_rb * drb - uau * c.N_uu_delta_rs * drs);
+  // Propeller-wake terms (Healey & Lienard, reference §2.5; with the control terms, as in
+  // MSS's tau_control), each times epsilon(n), only for a set that has them (no shipped
+  // vehicle: Brutzman's epsilon = 0, and the forces are then exactly as without them).
+  // eu = epsilon u (wake_epsilon_u); Healey's u^2 is u|u| here, as in the other control
+  // terms (the same for u > 0).
   if (wake_) {
     const double eu = wake_epsilon_u(u, held.rpm);
     const double eau = eu * std::fabs(u);  // epsilon u|u|
-    f[0] += l3_ * c.X_qdsn * eu * q * ds + l2_ * (c.X_wdsn * eu * w * ds + c.X_dsdsn * eau * ds * ds);
-    f[2] += l3_ * c.Z_qn * eu * q + l2_ * (c.Z_wn * eu * w + c.Z_dsn * eau * ds);
-    f[3] += l4_ * c.K_pn * eu * p;
-    f[4] += l4_ * c.M_qn * eu * q + l3_ * (c.M_wn * eu * w + c.M_dsn * eau * ds);
+    k[0] += l3_ * c.X_qdsn * eu * q * ds + l2_ * (c.X_wdsn * eu * w * ds + c.X_dsdsn * eau * ds * ds);
+    k[2] += l3_ * c.Z_qn * eu * q + l2_ * (c.Z_wn * eu * w + c.Z_dsn * eau * ds);
+    k[3] += l4_ * c.K_pn * eu * p;
+    k[4] += l4_ * c.M_qn * eu * q + l3_ * (c.M_wn * eu * w + c.M_dsn * eau * ds);
   }
+
+  // Propulsion: the thrust of the shaft, and the yaw of differential rpm (none on the
+  // centreline).
+  f.propulsion[0] = thrust_per * (np * std::fabs(np) + ns * std::fabs(ns));
+  f.propulsion[5] = -thrust_per * (np * std::fabs(np) * p_.y_port_propeller_m +
+                                   ns * std::fabs(ns) * p_.y_stbd_propeller_m);
 
   // Rigid-body Coriolis and centripetal terms (the m[...] and inertia products of §2.3,
   // written as -[m w x v + m w x (w x r_G); m r_G x (w x v) + w x (I w)]).
   const Vec3 v1(u, v, w), w1(p, q, r);
   const Vec3 wxv = w1.cross(v1);
-  f.head<3>() -= mass_kg_ * (wxv + w1.cross(w1.cross(r_g_)));
-  f.tail<3>() -= mass_kg_ * r_g_.cross(wxv) + w1.cross(inertia_ * w1);
+  f.rigid_body.head<3>() = -mass_kg_ * (wxv + w1.cross(w1.cross(r_g_)));
+  f.rigid_body.tail<3>() = -(mass_kg_ * r_g_.cross(wxv) + w1.cross(inertia_ * w1));
 
   // Cross flow, and wave-radiation damping at the surface.
-  f += cross_flow(nu);
-  f += surface_damping(nu, rot, depth_m);
+  f.cross_flow = cross_flow(nu);
+  f.surface = surface_damping(nu, rot, depth_m);
 
   // Restoring: weight at r_G, buoyancy B' at r_B' (from the submerged stations).
   const Hydrostatics hs = hydrostatics(depth_m, rot);
   const Vec3 down(rot(2, 0), rot(2, 1), rot(2, 2));  // NED z axis in body coordinates
-  f.head<3>() += (weight_n_ - hs.buoyancy_n) * down;
-  f.tail<3>() += r_g_.cross(weight_n_ * down) - hs.r_b_m.cross(hs.buoyancy_n * down);
+  f.restoring.head<3>() = (weight_n_ - hs.buoyancy_n) * down;
+  f.restoring.tail<3>() = r_g_.cross(weight_n_ * down) - hs.r_b_m.cross(hs.buoyancy_n * down);
   return f;
 }
 
@@ -405,9 +406,9 @@ double Model::wake_epsilon_u(double u, double rpm) const noexcept {
   return -u + sgn_n * (std::sqrt(std::max(0.0, r)) - std::fabs(u)) / wake_d_;
 }
 
-Vec6 Model::forces(const State& s) const noexcept {
+ForceParts Model::force_parts(const State& s) const noexcept {
   const Mat3 rot = s.q_ned_body.normalized().toRotationMatrix();
-  return forces_at(s.nu, rot, s.pos_ned_m.z(), s);
+  return parts_at(s.nu, rot, s.pos_ned_m.z(), s);
 }
 
 Model::VecX Model::derivative(const VecX& x, const State& held) const noexcept {
@@ -438,7 +439,7 @@ Model::VecX Model::derivative(const VecX& x, const State& held) const noexcept {
   dx[15] = a.fairwater_planes_time_constant_s > 0
                ? (held.fairwater_planes_servo_rad - x[15]) / a.fairwater_planes_time_constant_s
                : 0.0;
-  dx.segment<6>(7) = m_inv_ * forces_at(nu, rot, x[2], fins);
+  dx.segment<6>(7) = m_inv_ * parts_at(nu, rot, x[2], fins).total();
   return dx;
 }
 

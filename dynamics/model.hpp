@@ -70,6 +70,22 @@ struct EulerZyx {
 [[nodiscard]] Eigen::Quaterniond quat_from_euler(double roll_rad, double pitch_rad,
                                                  double heading_rad) noexcept;
 
+// The right-hand side of the equations of motion by part (rows X Y Z K M N, N and N m):
+// forces() is their sum. For validating a coefficient set (keel batch --forces).
+struct ForceParts {
+  Vec6 hull = Vec6::Zero();        // hydrodynamic coefficient terms of the hull, the resistance
+                                   // rho/2 L^2 C_d0 u|u| included (not the control surfaces)
+  Vec6 rigid_body = Vec6::Zero();  // rigid-body Coriolis and centripetal terms
+  Vec6 cross_flow = Vec6::Zero();  // cross-flow drag (strip integral)
+  Vec6 control = Vec6::Zero();     // control surfaces (and Healey's propeller-wake terms)
+  Vec6 propulsion = Vec6::Zero();  // shaft thrust (and differential-rpm yaw)
+  Vec6 restoring = Vec6::Zero();   // weight at r_G and buoyancy B' at r_B'
+  Vec6 surface = Vec6::Zero();     // wave-radiation damping where the hull pierces the surface
+  [[nodiscard]] Vec6 total() const noexcept {
+    return hull + rigid_body + cross_flow + control + propulsion + restoring + surface;
+  }
+};
+
 enum class StepStatus : int { kOk = 0, kNonFinite = 1 };
 
 class Model {
@@ -111,7 +127,10 @@ class Model {
   // Every right-hand-side term of the equations of motion (reference §2.3): rigid-body
   // Coriolis, hydrodynamic coefficients, control surfaces, propulsion, cross flow and
   // restoring forces. Rows X Y Z K M N, SI.
-  [[nodiscard]] Vec6 forces(const State& s) const noexcept;
+  [[nodiscard]] Vec6 forces(const State& s) const noexcept { return force_parts(s).total(); }
+  // The same, by part (ForceParts): hull, rigid body, cross flow, control surfaces,
+  // propulsion, restoring, surface damping.
+  [[nodiscard]] ForceParts force_parts(const State& s) const noexcept;
   // Wave-radiation damping where the hull pierces the surface: each station cut by the
   // waterline resists the vertical velocity of its centre with c_i = 2 zeta k_i / omega_n,
   // k_i = rho g (waterline chord) dx, omega_n = sqrt(sum k_i / M_33). Zero when submerged.
@@ -155,8 +174,8 @@ class Model {
   // Integrated state: position (3), quaternion (4), body velocities (6), surfaces (3).
   using VecX = Eigen::Matrix<double, 16, 1>;
   [[nodiscard]] VecX derivative(const VecX& x, const State& held) const noexcept;
-  [[nodiscard]] Vec6 forces_at(const Vec6& nu, const Mat3& r, double depth_m,
-                               const State& held) const noexcept;
+  [[nodiscard]] ForceParts parts_at(const Vec6& nu, const Mat3& r, double depth_m,
+                                    const State& held) const noexcept;
   void rebuild_mass() noexcept;
 
   VehicleParams p_;

@@ -62,6 +62,7 @@ struct CommonRun {
   std::string vehicle_path;  // --vehicle FILE: [vehicle] file
   std::string scenario_path;  // batch --scenario FILE
   std::string csv_path;       // batch --out run.csv
+  bool csv_forces = false;    // batch --forces: force and moment columns in --out
   std::string tracks_path;    // batch --tracks tracks.csv
   std::string sensors_path;   // batch --sensors-out sensors.json (trackers with their observations)
   std::string can_bus;     // --can SPEC
@@ -497,6 +498,10 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
     scenario->orders.clear();
     scenario->checks = {};
   }
+  if (o.csv_forces && o.csv_path.empty()) {
+    std::cerr << "keel batch: --forces needs --out FILE (the CSV that gets the force columns)\n";
+    return code(ExitCode::kUsage);
+  }
   CheckJob check;
   if (o.check) {
     if (!scenario) {
@@ -544,6 +549,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
   opt.scenario = scenario ? &*scenario : nullptr;
   opt.demo = o.demo ? &demo : nullptr;
   opt.csv_path = o.csv_path;
+  opt.csv_forces = o.csv_forces;
   opt.tracks_path = o.tracks_path;
   opt.csv_interval_s = scenario ? scenario->output_interval_s : 0.0;
   if (o.duration_s > 0) {
@@ -807,6 +813,9 @@ int main(int argc, char** argv) {
                   "Judge the scenario's [[expect]]/[[reference]] entries: print expected, got and difference; "
                   "exit 5 when one fails");
   batch->add_option("--out", batch_opts.csv_path, "Write own-ship state as CSV here (a header row, then one row per output interval)");
+  batch->add_flag("--forces", batch_opts.csv_forces,
+                  "With --out: add the six forces and moments and their parts (hull, rigid_body, cross_flow, "
+                  "control, propulsion, restoring, surface) as 48 more columns (README: batch CSV)");
   batch->add_option("--tracks", batch_opts.tracks_path,
                     "Write weapon and contact tracks as CSV here (t_s,id,kind,marking,north_m,east_m,depth_m,heading_deg,speed_mps,destroyed; one row per entity per output interval)");
   batch->add_option("--sensors-out", batch_opts.sensors_path,
