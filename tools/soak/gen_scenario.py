@@ -73,11 +73,19 @@ def main():
             w("rudder_deg = %.1f" % rng.uniform(-25, 25))
             w("stern_planes_deg = %.1f" % rng.uniform(-6, 6))
             w("rpm = %.0f" % rng.uniform(40, 200))
+            # The planesman takes the planes off again after 10..40 s (a hand angle held for
+            # minutes at speed takes the boat past any depth: seed 20261222 reached 857 m).
+            hold = rng.uniform(10, 40)
+            w("\n[[orders]]\nt_s = %.1f\nstern_planes_deg = 0" % (t + 1 + hold))
+            t += 1 + hold
         elif choice < 0.8:
             if autohelm:
                 w("autohelm = false\n\n[[orders]]\nt_s = %.1f" % (t + 1))
                 autohelm = False
             w("rudder_deg = 0\nstern_planes_deg = 0\nfairwater_planes_deg = %.1f" % rng.uniform(-3, 3))
+            hold = rng.uniform(10, 40)
+            w("\n[[orders]]\nt_s = %.1f\nfairwater_planes_deg = 0" % (t + 1 + hold))
+            t += 1 + hold
         elif choice < 0.9:
             w('periscope = "%s"' % rng.choice(("raise", "lower")))
             w("periscope_azimuth_deg = %.0f" % rng.uniform(0, 359))
@@ -87,7 +95,7 @@ def main():
         t += rng.uniform(30, 300)
     # Holds for any seed: the autohelm and the hand orders keep the boat submerged and
     # inside its depth band (orders 40..250 m; hand planes at most 6 deg for at most 300 s).
-    w("[[expect]]\n# Never deeper than the SSN's collapse depth (hand orders are short and mild).")
+    w("[[expect]]\n# Never deeper than the SSN's collapse depth: hand plane angles are mild (<= 6 deg) and held\n# 10..40 s; the autohelm orders 40..250 m.")
     w('field = "depth_m"\nfrom_s = 0\nto_s = %g\nmax = 450.0\nmin = -2.0\n' % (dur - 1))
     return "\n".join(out) + "\n"
 
