@@ -409,3 +409,49 @@ TEST(ManoeuvringWake, WakeTermsRunDeterministicallyAndAct) {
   std::printf("\n  wake terms change the depth after 300 s by %.3f m", dz);
   CHECK(dz > 0.01);
 }
+
+TEST_GROUP(ManoeuvringForceParts){};
+
+// Model::force_parts (keel batch --forces): each term in its part. The thrust is the
+// propulsion part and nothing else; the control part is what the surfaces add and vanishes
+// with them; the rigid-body part vanishes without rotation; forces() is the sum.
+TEST(ManoeuvringForceParts, EachTermIsInItsPart) {
+  const auto p = vehicle("config/vehicles/suboff.toml");
+  const dynamics::Model m(p);
+  dynamics::State s;
+  s.pos_ned_m = {0, 0, 60};
+  s.nu << 2.0, 0.1, 0.05, 0.01, 0.02, 0.03;
+  s.rudder_rad = 0.1;
+  s.stern_planes_rad = 0.05;
+  s.rpm = 0.6 * p.max_rpm;
+  const auto fp = m.force_parts(s);
+  const auto total = m.forces(s);
+  for (int i = 0; i < 6; ++i) CHECK_EQUAL(std::bit_cast<uint64_t>(fp.total()[i]), std::bit_cast<uint64_t>(total[i]));
+  // Thrust rho/2 L^2 C_d0 s^2 n|n| (one centreline shaft), in surge only.
+  const double l2 = 0.5 * p.rho_kgpm3 * p.length_m * p.length_m, sp = p.speed_per_rpm_mps;
+  DOUBLES_EQUAL(l2 * p.c.C_d0 * sp * sp * s.rpm * s.rpm, fp.propulsion[0], 1e-12 * fp.propulsion[0]);
+  for (int i = 1; i < 6; ++i) CHECK_EQUAL(0.0, fp.propulsion[i]);
+  // The surfaces at zero: no control force, every other part as before.
+  auto s0 = s;
+  s0.rudder_rad = s0.stern_planes_rad = 0.0;
+  const auto f0 = m.force_parts(s0);
+  CHECK(f0.control.isZero(0.0));
+  CHECK(fp.control.norm() > 1.0);
+  CHECK(f0.hull == fp.hull && f0.cross_flow == fp.cross_flow && f0.rigid_body == fp.rigid_body &&
+        f0.restoring == fp.restoring && f0.propulsion == fp.propulsion);
+  // The stern rudder's side force rho/2 L^2 u|u| Y_uu_delta_rs delta_rs, delta_rs = -rudder.
+  DOUBLES_EQUAL(l2 * 4.0 * p.c.Y_uu_delta_rs * -0.1, fp.control[1], 1e-12 * std::fabs(fp.control[1]));
+  // The shaft stopped: only propulsion changes; no rotation: no rigid-body moment.
+  auto sn = s;
+  sn.rpm = 0.0;
+  const auto fn = m.force_parts(sn);
+  CHECK(fn.propulsion.isZero(0.0) && fn.hull == fp.hull && fn.control == fp.control);
+  auto sr = s;
+  sr.nu.tail<3>().setZero();
+  CHECK(m.force_parts(sr).rigid_body.isZero(0.0));
+  CHECK(fp.cross_flow == m.cross_flow(s.nu));
+  // The resistance is hull: at u alone, X_hull = -rho/2 L^2 C_d0 u|u| (+ X_uu u|u|).
+  auto su = s0;
+  su.nu << 2.0, 0, 0, 0, 0, 0;
+  DOUBLES_EQUAL(-l2 * (p.c.C_d0 - p.c.X_uu) * 4.0, m.force_parts(su).hull[0], 1e-12 * l2 * p.c.C_d0 * 4.0);
+}
