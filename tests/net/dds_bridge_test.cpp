@@ -427,6 +427,7 @@ TEST(DdsBridge, MasterStateIsPublishedOnChangeAndAtItsRate) {
   LONGS_EQUAL(written, got.size());
   LONGS_EQUAL(20, st.handed_off[static_cast<size_t>(Topic::kMasterState)]);
   std::vector<uint64_t> ticks;
+  ticks.reserve(got.size());
   for (const auto& g : got) ticks.push_back(g.tick);
   if (ring.dropped() == 0) {
     // dds-pub saw every tick: ticks 0 (first), 5 (period), 7 (change), 12, 17 (period from 7).

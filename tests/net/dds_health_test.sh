@@ -4,7 +4,7 @@
 # 0 with DDS attached.
 source "$(dirname "$0")/dds_lib.sh"
 dds_enter_netns "$@"
-plan 8
+plan 9
 T=$(dds_tmp)
 
 dds_start "$KEEL_BIN/keel" run --dds --no-realtime --quiet --duration 6 >"$T/run.json" 2>"$T/run.err"
@@ -46,10 +46,13 @@ PY
 then ok "summary: allocs_after_freeze 0 with DDS attached; every health sample written or counted"; else not_ok "summary with DDS"; cat "$T/run.json"; fi
 
 # Late joiner: health_hz = 0.1 publishes tick 0 and then nothing for 10 s; a listener
-# started 2 s later must still get that one sample (transient local, keep last 1).
+# started after another listener got it must still get that one sample (transient local, keep last 1).
 printf '[dds]\ndomain_id = 1\nhealth_hz = 0.1\n' >"$T/late.toml"
-dds_start "$KEEL_BIN/keel" run --config "$T/late.toml" --no-realtime --quiet --duration 8 >/dev/null 2>&1
-sleep 2
+dds_start "$KEEL_BIN/keel" run --config "$T/late.toml" --no-realtime --quiet --duration 9 >/dev/null 2>&1
+# Late by construction, not by a sleep (issue 15 item 22): a first listener sees the tick-0
+# report; the second starts after it, when nothing more is published for 10 s.
+"$KEEL_BIN/keel-listen" --domain 1 --topic health --count 1 --timeout 10 >"$T/first.jsonl" 2>/dev/null
+check "a first listener got the tick-0 health report (rc=$?)" test -s "$T/first.jsonl"
 "$KEEL_BIN/keel-listen" --domain 1 --topic health --count 1 --timeout 5 >"$T/late.jsonl" 2>/dev/null
 check "a late keel-listen gets the one health report already published" \
   /usr/bin/python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).read()); sys.exit(r["tick"] != 0)' "$T/late.jsonl"

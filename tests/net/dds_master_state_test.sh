@@ -5,13 +5,16 @@
 # sample got the one the writer kept for late joiners. Then the 10 Hz default.
 source "$(dirname "$0")/dds_lib.sh"
 dds_enter_netns "$@"
-plan 5
+plan 6
 T=$(dds_tmp)
 
 printf '[dds]\nmaster_state_hz = 0\n' >"$T/onchange.toml"
 dds_start "$KEEL_BIN/keel" run --config "$T/onchange.toml" --no-realtime --quiet --duration 8 >"$T/run.json" 2>"$T/run.err"
 kp=$DDS_PID
-sleep 3
+# Late by construction, not by a sleep (issue 15 item 22): a first listener sees the start-up
+# sample; only then does the late one start, so it joins after the only publication.
+"$KEEL_BIN/keel-listen" --topic master_state --count 1 --timeout 30 >"$T/first.jsonl" 2>/dev/null
+check "a first listener got the start-up master state (rc=$?)" test -s "$T/first.jsonl"
 start=$(date +%s.%N)
 "$KEEL_BIN/keel-listen" --topic master_state --count 1 --timeout 4 >"$T/late.jsonl" 2>"$T/listen.err"
 rc=$?

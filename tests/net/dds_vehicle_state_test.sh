@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# rt/keel/vehicle_state against keel run: keel-listen --topic vehicle_state --count 20
-# prints 20 samples whose depth, heading, speed and position match the run's own-ship
+# rt/keel/vehicle_state against keel run: keel-listen --topic vehicle_state --count 100
+# prints 100 samples whose depth, heading, speed and position match the run's own-ship
 # truth at each sample's t_sample_ns. The own ship here is the scripted track
 # ([scripted_ownship], app/scripted_ownship.hpp: legs of constant speed and turn rate),
 # recomputed in closed form below, so the comparison is with an analytic truth.
@@ -30,10 +30,11 @@ turn_rate_dps = 5
 EOF
 dds_start "$KEEL_BIN/keel" run --config "$T/run.toml" --dds --no-realtime --quiet --duration 8 >"$T/run.json" 2>"$T/run.err"
 kp=$DDS_PID
-sleep 1.2  # into the turning leg (1 s straight, then 2 s at 5 deg/s)
-"$KEEL_BIN/keel-listen" --topic vehicle_state --count 20 --timeout 15 >"$T/vs.jsonl" 2>"$T/listen.err"
-check "keel-listen --topic vehicle_state --count 20 exits 0 (rc=$?)" test $? -eq 0
-check "20 JSON lines" test "$(wc -l <"$T/vs.jsonl")" -eq 20
+# 100 samples are 2 s of the 3 s cycle (1 s straight, then 2 s at 5 deg/s): whenever the
+# listener joins, some lie in the turning leg. No sleep to get there (issue 15 item 22).
+"$KEEL_BIN/keel-listen" --topic vehicle_state --count 100 --timeout 15 >"$T/vs.jsonl" 2>"$T/listen.err"
+check "keel-listen --topic vehicle_state --count 100 exits 0 (rc=$?)" test $? -eq 0
+check "100 JSON lines" test "$(wc -l <"$T/vs.jsonl")" -eq 100
 if /usr/bin/python3 - "$T/vs.jsonl" <<'PY'
 import json, math, sys
 legs = [(1.0, 4.0, 0.0), (2.0, 6.0, math.radians(5))]
@@ -45,7 +46,7 @@ def truth(t):
         for d, v, r in legs:
             n, e, h = step(n, e, h, d, v, r)
     for d, v, r in legs:
-        if t <= d:
+        if t < d:
             return step(n, e, h, t, v, r) + (v,)
         n, e, h = step(n, e, h, d, v, r)
         t -= d
