@@ -155,7 +155,8 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
                                                      t->kernel_->rejections());
   // Order ranges from the vehicle (issue 14): rpm to +-MAX_RPM, each surface to its limit,
   // for every source alike (scenario, CAN, DDS, autohelm): beyond them the field's rule
-  // (clamp) applies and the order is counted (crew.clamped).
+  // applies and the order is counted (rpm refused: crew.out_of_range; surfaces clamped:
+  // crew.clamped).
   if (cfg.vehicle.loaded && !cfg.scripted_ownship.enabled) {
     const auto& vp = cfg.vehicle.vehicle.params;
     constexpr double kToDeg = 180.0 / 3.14159265358979323846;

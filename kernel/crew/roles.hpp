@@ -108,7 +108,7 @@ inline constexpr std::array<Authority, kFieldCount> kAuthority{{
     {Field::kSternPlanesDeg, Role::kHelmsman, RangeRule::kClamp},
     {Field::kFairwaterPlanesDeg, Role::kHelmsman, RangeRule::kClamp},
     {Field::kEot, Role::kHelmsman, RangeRule::kRefuse},
-    {Field::kRpm, Role::kHelmsman, RangeRule::kClamp},
+    {Field::kRpm, Role::kHelmsman, RangeRule::kRefuse},  // issue 14: above the boat's MAX_RPM is refused
     // Officer of the Deck: orders, ballast, periscope, autohelm.
     {Field::kOrderedCourseDeg, Role::kOod, RangeRule::kWrap360},
     {Field::kOrderedDepthM, Role::kOod, RangeRule::kRefuse},

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Order ranges per vehicle (issue 14 item 4): a scenario can order the vehicle's own
-# maximum rpm (beyond the generic 200 of the field table); an order above it is clamped to
-# it and counted (crew.clamped); the surfaces are bounded by the vehicle's limits.
+# maximum rpm (beyond the generic 200 of the field table); an order above it is refused and
+# counted (crew.out_of_range: the shaft keeps the last good order, as the issue's acceptance
+# asks); a surface ordered past the vehicle's limit is clamped to it and counted (crew.clamped).
 set -uo pipefail
 . "$(dirname "$0")/../lib/tap.sh"
 root=${KEEL_ROOT:?}
@@ -21,6 +22,9 @@ duration_s = 60
 [initial]
 depth_m = 50
 [[orders]]
+t_s = 0.5
+rpm = 100
+[[orders]]
 t_s = 1
 rpm = $3
 rudder_deg = $4
@@ -39,13 +43,13 @@ scenario "$tmp/over.toml" "$tmp/fast.toml" 350 45
 "$keel" batch --quiet --scenario "$tmp/over.toml" >"$tmp/over.out" 2>"$tmp/over.err"
 rc=$?
 check "an order above the maximum (350 rpm, 45 deg of rudder) still runs (rc $rc)" test "$rc" -eq 0
-check "... is clamped to 300 rpm and the rudder to its 30 deg limit ($(summary "$tmp/over.out" 'd["crew"]["controls"]'))" \
-  test "$(summary "$tmp/over.out" 'd["crew"]["controls"]["rpm"] == 300.0 and abs(d["crew"]["controls"]["rudder_deg"] - 30.0) < 1e-9')" = True
-check "... and counted: crew.clamped twice ($(summary "$tmp/over.out" 'd["rejected"]'))" \
-  test "$(summary "$tmp/over.out" 'd["rejected"].get("crew.clamped", 0)')" = 2
+check "... the rpm is refused (the shaft keeps 100 rpm) and the rudder clamped to its 30 deg limit ($(summary "$tmp/over.out" '(d["crew"]["controls"]["rpm"], d["crew"]["controls"]["rudder_deg"])'))" \
+  test "$(summary "$tmp/over.out" 'd["crew"]["controls"]["rpm"] == 100.0 and abs(d["crew"]["controls"]["rudder_deg"] - 30.0) < 1e-9')" = True
+check "... and counted: crew.out_of_range once, crew.clamped once ($(summary "$tmp/over.out" 'd["rejected"]'))" \
+  test "$(summary "$tmp/over.out" 'd["rejected"].get("crew.out_of_range", 0) == 1 and d["rejected"].get("crew.clamped", 0) == 1')" = True
 
-# The SSN's 200 rpm: 250 is clamped to 200.
+# The SSN's 200 rpm: 250 is refused.
 scenario "$tmp/ssn.toml" "config/vehicles/ssn.toml" 250 0
 "$keel" batch --quiet --scenario "$tmp/ssn.toml" >"$tmp/ssn.out" 2>"$tmp/ssn.err"
-check "the SSN (MAX_RPM 200): 250 rpm is clamped to 200 and counted ($(summary "$tmp/ssn.out" 'd["crew"]["controls"]["rpm"], d["rejected"]'))" \
-  test "$(summary "$tmp/ssn.out" 'd["crew"]["controls"]["rpm"] == 200.0 and d["rejected"].get("crew.clamped", 0) == 1')" = True
+check "the SSN (MAX_RPM 200): 250 rpm is refused and counted, the shaft keeps 100 ($(summary "$tmp/ssn.out" 'd["crew"]["controls"]["rpm"], d["rejected"]'))" \
+  test "$(summary "$tmp/ssn.out" 'd["crew"]["controls"]["rpm"] == 100.0 and d["rejected"] == {"crew.out_of_range": 1}')" = True
