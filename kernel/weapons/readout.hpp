@@ -79,6 +79,19 @@ struct TubeReadout {
   float remaining_s = 0;  // of the current transition (reload, flood, door)
 };
 
+// One own weapon in flight (for plan views: net/idl/weapons_readout.idl WeaponTrack_).
+// Position about the NED origin; up positive (a missile's altitude, a torpedo's -depth).
+struct WeaponTrack {
+  uint16_t site = 0, application = 0, entity = 0;  // its DIS entity id
+  uint8_t kind = 0;                                  // WeaponKind
+  uint8_t tube = 0;                                  // launched from (1-based)
+  double north_m = 0, east_m = 0, up_m = 0;
+  double heading_deg = 0, speed_kn = 0;
+};
+// Weapons in flight shown in the readout (of the kPoolSize in the pool; `in_flight` counts
+// them all, `flights_shown` the first kMaxShownFlights in pool order).
+inline constexpr size_t kMaxShownFlights = 16;
+
 struct WeaponsReadout {
   uint8_t tube_count = 0;
   uint8_t last_refusal = 0;  // Refusal
@@ -96,6 +109,9 @@ struct WeaponsReadout {
          solution_speed_kn = 0;
   double target_bearing_deg = 0, target_range_m = 0, aob_deg = 0;
   double lead_deg = 0, gyro_deg = 0, torpedo_course_deg = 0, run_time_s = 0;
+  // Own weapons in flight, where they are now (the first kMaxShownFlights of the pool).
+  uint8_t flights_shown = 0;
+  std::array<WeaponTrack, kMaxShownFlights> flights{};
 };
 
 }  // namespace keel::kernel::weapons

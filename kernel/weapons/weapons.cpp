@@ -928,6 +928,23 @@ void WeaponsComponent::fill_readout(int64_t t_ns) noexcept {
   r.gyro_deg = fc_.gyro_rad * kRadToDeg;
   r.torpedo_course_deg = fc_.course_rad * kRadToDeg;
   r.run_time_s = fc_.run_time_s;
+  size_t shown = 0;
+  for (const Weapon& w : pool_) {
+    if (!w.active || shown == kMaxShownFlights) continue;
+    WeaponTrack& f = r.flights[shown++];
+    f.site = w.id.site;
+    f.application = w.id.application;
+    f.entity = w.id.entity;
+    f.kind = static_cast<uint8_t>(w.kind);
+    f.tube = w.tube;
+    f.north_m = w.north_m;
+    f.east_m = w.east_m;
+    f.up_m = w.up_m;
+    f.heading_deg = w.heading_rad * kRadToDeg;
+    f.speed_kn = w.speed_mps / kKnToMps;
+  }
+  for (size_t i = shown; i < kMaxShownFlights; ++i) r.flights[i] = WeaponTrack{};
+  r.flights_shown = static_cast<uint8_t>(shown);
 }
 
 void WeaponsComponent::hash_state(StateHasher& h) const noexcept {

@@ -129,6 +129,13 @@ J to_json(const MasterStateMsg& m) {
   for (uint32_t i = 0; i < we.tube_count && i < 8; ++i) {
     tubes.push_back({{"state", we.tubes[i].state}, {"weapon", we.tubes[i].weapon}, {"remaining_s", we.tubes[i].remaining_s}});
   }
+  J flights = J::array();
+  for (uint32_t i = 0; i < we.flights_shown && i < 16; ++i) {
+    const auto& f = we.flights[i];
+    flights.push_back({{"id", std::to_string(f.site) + ":" + std::to_string(f.application) + ":" + std::to_string(f.entity)},
+                       {"kind", f.kind}, {"tube", f.tube}, {"north_m", f.north_m}, {"east_m", f.east_m},
+                       {"up_m", f.up_m}, {"heading_deg", f.heading_deg}, {"speed_kn", f.speed_kn}});
+  }
   j["weapons"] = {{"tube_count", we.tube_count}, {"last_refusal", we.last_refusal},
                   {"solution_valid", we.solution_valid}, {"solution_source", we.solution_source},
                   {"fc_valid", we.fc_valid}, {"fc_in_range", we.fc_in_range}, {"damage", we.damage},
@@ -140,7 +147,8 @@ J to_json(const MasterStateMsg& m) {
                   {"solution_course_deg", we.solution_course_deg}, {"solution_speed_kn", we.solution_speed_kn},
                   {"target_bearing_deg", we.target_bearing_deg}, {"target_range_m", we.target_range_m},
                   {"aob_deg", we.aob_deg}, {"lead_deg", we.lead_deg}, {"gyro_deg", we.gyro_deg},
-                  {"torpedo_course_deg", we.torpedo_course_deg}, {"run_time_s", we.run_time_s}};
+                  {"torpedo_course_deg", we.torpedo_course_deg}, {"run_time_s", we.run_time_s},
+                  {"flights", flights}};
   return j;
 }
 

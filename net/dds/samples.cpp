@@ -135,6 +135,24 @@ void fill_master_state(const kernel::crew::MasterState& s, MasterStateMsg& o) no
   b.gyro_deg = a.gyro_deg;
   b.torpedo_course_deg = a.torpedo_course_deg;
   b.run_time_s = a.run_time_s;
+  static_assert(std::tuple_size_v<decltype(a.flights)> == keel_msgs_msg_WeaponsReadout_Constants_MAX_SHOWN_FLIGHTS &&
+                    sizeof b.flights / sizeof b.flights[0] == kernel::weapons::kMaxShownFlights,
+                "WeaponsReadout_.flights: kernel::weapons::kMaxShownFlights");
+  b.flights_shown = a.flights_shown;
+  for (size_t i = 0; i < a.flights.size(); ++i) {
+    const kernel::weapons::WeaponTrack& f = a.flights[i];
+    keel_msgs_msg_dds__WeaponTrack_& g = b.flights[i];
+    g.site = f.site;
+    g.application = f.application;
+    g.entity = f.entity;
+    g.kind = f.kind;
+    g.tube = f.tube;
+    g.north_m = f.north_m;
+    g.east_m = f.east_m;
+    g.up_m = f.up_m;
+    g.heading_deg = f.heading_deg;
+    g.speed_kn = f.speed_kn;
+  }
 }
 
 void fill_sensor_readout(const kernel::sensors::SensorReadout& a, keel_msgs_msg_dds__SensorReadout_& b) noexcept {

@@ -1,5 +1,6 @@
 #include "net/dds/watch.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <deque>
 #include <map>
@@ -68,6 +69,15 @@ struct Watcher::Impl {
         static_assert(sizeof s[k].controls / sizeof s[k].controls[0] == kernel::kFieldCount,
                       "master_state.idl controls[] must hold every kernel::Field");
         for (size_t j = 0; j < last_master.controls.size(); ++j) last_master.controls[j] = s[k].controls[j];
+        static_assert(sizeof s[k].weapons.flights / sizeof s[k].weapons.flights[0] == WatchMaster{}.flights.size(),
+                      "WatchMaster::flights holds weapons_readout.idl flights[]");
+        const auto& w = s[k].weapons;
+        last_master.flights_shown = std::min<size_t>(w.flights_shown, last_master.flights.size());
+        for (size_t j = 0; j < last_master.flights.size(); ++j) {
+          const auto& f = w.flights[j];
+          last_master.flights[j] = {f.site, f.application, f.entity, f.kind, f.north_m, f.east_m, f.up_m, f.heading_deg,
+                                    f.speed_kn};
+        }
         ++counts.master;
       }
     }

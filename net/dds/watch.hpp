@@ -42,6 +42,14 @@ struct WatchMaster {
   bool valid = false;
   int64_t t_sample_ns = 0;
   std::array<double, kernel::kFieldCount> controls{};  // kernel::Field order (MasterState_ controls[])
+  // Own weapons in flight (MasterState_ weapons.flights, the first flights_shown).
+  struct Flight {
+    uint16_t site = 0, application = 0, entity = 0;
+    uint8_t kind = 0;  // 1 torpedo, 2 harpoon, 3 tomahawk
+    double north_m = 0, east_m = 0, up_m = 0, heading_deg = 0, speed_kn = 0;
+  };
+  size_t flights_shown = 0;
+  std::array<Flight, 16> flights{};
 };
 
 struct WatchCounts {

@@ -218,6 +218,38 @@ TEST(WeaponsTubes, WeaponIdsNeverTakeTheOwnShipsId) {
   }
 }
 
+// The readout lists the weapons in flight where the pool has them (for plan views over DDS:
+// MasterState weapons.flights), and drops them when they are gone.
+TEST(WeaponsTubes, ReadoutListsWeaponsInFlight) {
+  Rig r;
+  UNSIGNED_LONGS_EQUAL(0, r.w->readout().flights_shown);
+  r.ctl.set(Field::kTorpedoCourseDeg, 90);
+  for (int tube = 1; tube <= 2; ++tube) {
+    r.ready_tube(tube);
+    r.press(Field::kTorpedoFire);
+  }
+  r.run_s(5);
+  const auto& ro = r.w->readout();
+  UNSIGNED_LONGS_EQUAL(2, ro.flights_shown);
+  UNSIGNED_LONGS_EQUAL(ro.in_flight, ro.flights_shown);
+  size_t k = 0;
+  for (const auto& w : r.w->pool()) {
+    if (!w.active) continue;
+    const auto& f = ro.flights[k++];
+    UNSIGNED_LONGS_EQUAL(w.id.entity, f.entity);
+    UNSIGNED_LONGS_EQUAL(static_cast<unsigned>(WeaponKind::kTorpedo), f.kind);
+    DOUBLES_EQUAL(w.north_m, f.north_m, 0.0);
+    DOUBLES_EQUAL(w.east_m, f.east_m, 0.0);
+    DOUBLES_EQUAL(w.up_m, f.up_m, 0.0);
+    CHECK(f.tube == 1 || f.tube == 2);
+  }
+  CHECK(ro.flights[0].east_m > 1.0);  // running east
+  UNSIGNED_LONGS_EQUAL(0, ro.flights[2].entity);
+  run_until_done(r, 3600);
+  UNSIGNED_LONGS_EQUAL(0, r.w->readout().flights_shown);
+  UNSIGNED_LONGS_EQUAL(0, r.w->readout().flights[0].entity);
+}
+
 TEST_GROUP(WeaponsTorpedo){};
 
 // Issue 10 acceptance: a torpedo fired on a perfect solution at a non-manoeuvring target hits

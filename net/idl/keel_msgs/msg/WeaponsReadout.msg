@@ -3,6 +3,7 @@
 uint8 MAX_TUBES=8
 uint32 ALARM_OWN_SHIP_HIT=1
 uint32 ALARM_WIRE_CUT=2
+uint8 MAX_SHOWN_FLIGHTS=16
 
 uint8 tube_count
 uint8 last_refusal
@@ -32,3 +33,5 @@ float64 lead_deg
 float64 gyro_deg
 float64 torpedo_course_deg
 float64 run_time_s
+uint8 flights_shown
+WeaponTrack[16] flights
