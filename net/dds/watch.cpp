@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <deque>
 #include <map>
 #include <mutex>
@@ -21,7 +22,25 @@ struct Watcher::Impl {
   std::deque<WatchVehicle> history;
   std::map<std::tuple<uint16_t, uint16_t, uint16_t>, WatchEntity> entities;
   WatchMaster last_master;
+  std::map<std::tuple<uint16_t, uint16_t, uint16_t>, WatchFlightTrack> flights;
   WatchCounts counts;
+
+  void note_flights() {  // under mu, after last_master changed
+    for (auto& [k, t] : flights) t.in_flight = false;
+    for (size_t j = 0; j < last_master.flights_shown; ++j) {
+      const WatchMaster::Flight& f = last_master.flights[j];
+      WatchFlightTrack& t = flights[std::make_tuple(f.site, f.application, f.entity)];
+      t.site = f.site;
+      t.application = f.application;
+      t.entity = f.entity;
+      t.kind = f.kind;
+      t.in_flight = true;
+      t.last = f;
+      const bool moved = t.points.empty() || std::hypot(t.points.back()[0] - f.north_m, t.points.back()[1] - f.east_m,
+                                                        t.points.back()[2] - f.up_m) > 2.0;
+      if (moved && t.points.size() < Watcher::kFlightPoints) t.points.push_back({f.north_m, f.east_m, f.up_m});
+    }
+  }
 
   void take() {
     constexpr int32_t kBatch = 16;
@@ -78,6 +97,7 @@ struct Watcher::Impl {
           last_master.flights[j] = {f.site, f.application, f.entity, f.kind, f.north_m, f.east_m, f.up_m, f.heading_deg,
                                     f.speed_kn};
         }
+        note_flights();
         ++counts.master;
       }
     }
@@ -182,6 +202,14 @@ std::vector<WatchEntity> Watcher::entities() const {
 WatchMaster Watcher::master() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
   return impl_->last_master;
+}
+
+std::vector<WatchFlightTrack> Watcher::flight_tracks() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  std::vector<WatchFlightTrack> out;
+  out.reserve(impl_->flights.size());
+  for (const auto& [k, t] : impl_->flights) out.push_back(t);
+  return out;
 }
 
 WatchCounts Watcher::counts() const {

@@ -52,6 +52,15 @@ struct WatchMaster {
   std::array<Flight, 16> flights{};
 };
 
+// An own weapon's track as this watcher saw it in the master state (one point per 2 m run).
+struct WatchFlightTrack {
+  uint16_t site = 0, application = 0, entity = 0;
+  uint8_t kind = 0;          // 1 torpedo, 2 harpoon, 3 tomahawk
+  bool in_flight = false;    // in the newest master state (false: detonated or gone)
+  WatchMaster::Flight last;  // where it was last seen
+  std::vector<std::array<double, 3>> points;  // north, east, up (oldest first, at most kFlightPoints)
+};
+
 struct WatchCounts {
   uint64_t vehicle = 0, vehicle_gaps = 0, master = 0, entity = 0, disposed = 0;
 };
@@ -70,6 +79,9 @@ class Watcher {
   [[nodiscard]] std::vector<WatchVehicle> vehicle_history() const;
   [[nodiscard]] std::vector<WatchEntity> entities() const;
   [[nodiscard]] WatchMaster master() const;
+  static constexpr size_t kFlightPoints = 4000;
+  // Every own weapon seen in flight since the watcher started, with its track.
+  [[nodiscard]] std::vector<WatchFlightTrack> flight_tracks() const;
   [[nodiscard]] WatchCounts counts() const;
 
   struct Impl;

@@ -47,6 +47,7 @@ struct Options {
   std::string screenshot;
   std::vector<double> at;
   std::string state_csv;
+  std::string tracks_csv;
   std::string config;
   int sea_state = -1;
   int64_t sea_seed = -1;
@@ -113,6 +114,24 @@ struct Tracks {
     return out;
   }
 };
+
+// Own weapons from the master state's weapons readout (the watcher keeps their tracks):
+// torpedoes and missiles, ended once they left the readout (detonated).
+std::vector<Contact> own_weapons(const std::vector<keel::net::dds::WatchFlightTrack>& flights) {
+  std::vector<Contact> out;
+  for (const auto& f : flights) {
+    Contact c;
+    c.weapon = f.kind >= 1 && f.kind <= 3 ? static_cast<OwnWeapon>(f.kind) : OwnWeapon::kTorpedo;
+    c.type = c.weapon == OwnWeapon::kTorpedo ? ContactType::kTorpedo : ContactType::kMissile;
+    c.pose = {f.last.north_m, f.last.east_m, -f.last.up_m, 0, 0, f.last.heading_deg * kDeg};
+    c.ended = !f.in_flight;
+    c.track.reserve(f.points.size() + 1);
+    for (const auto& p : f.points) c.track.push_back({p[0], p[1]});
+    c.track.push_back({c.pose.north_m, c.pose.east_m});
+    out.push_back(std::move(c));
+  }
+  return out;
+}
 
 std::vector<TimedPose> to_timed(const std::vector<keel::net::dds::WatchVehicle>& h) {
   std::vector<TimedPose> out;
@@ -208,6 +227,14 @@ int run(const Options& o) {
     scripted.push_back(*c);
   }
   std::optional<std::vector<TimedPose>> csv;
+  std::optional<TrackSet> trackset;
+  if (!o.tracks_csv.empty()) {
+    trackset = TrackSet::read(o.tracks_csv, err);
+    if (!trackset) {
+      std::cerr << "keel-render: " << err << '\n';
+      return 3;
+    }
+  }
   std::unique_ptr<keel::net::dds::Watcher> watcher;
   if (!o.state_csv.empty()) {
     csv = read_state_csv(o.state_csv, err);
@@ -235,6 +262,9 @@ int run(const Options& o) {
     }
     in.own_track.push_back({in.own.north_m, in.own.east_m});
     for (const auto& c : scripted) in.contacts.push_back(c.at(t_s));
+    if (trackset) {
+      for (auto& c : trackset->at(t_s)) in.contacts.push_back(std::move(c));
+    }
     in.scope_raised = !o.scope_lowered;
     in.scope_az_deg = o.scope_az;
     in.scope_el_deg = o.scope_el;
@@ -242,6 +272,7 @@ int run(const Options& o) {
     if (watcher) {
       apply_master(watcher->master(), in);
       for (auto& c : tracks.update(watcher->entities())) in.contacts.push_back(std::move(c));
+      for (auto& c : own_weapons(watcher->flight_tracks())) in.contacts.push_back(std::move(c));
     }
     return in;
   };
@@ -263,6 +294,15 @@ int run(const Options& o) {
     j["horizon_dip_deg"] = st.horizon_dip_deg;
     j["triangles"] = st.triangles;
     j["contact_carpets"] = st.contact_carpets;
+    size_t weapons = 0, running = 0;
+    for (const Contact& c : in.contacts) {
+      if (c.weapon == OwnWeapon::kNone) continue;
+      ++weapons;
+      running += c.ended ? 0 : 1;
+    }
+    j["own_weapons"] = weapons;
+    j["own_weapons_in_flight"] = running;
+    j["contacts"] = in.contacts.size();
     j["sea_state"] = sea.state;
     j["hs_m"] = waves.hs_m();
     j["width"] = ctx->width();
@@ -396,6 +436,9 @@ int main(int argc, char** argv) {
   app.add_option("--at", o.at, "Simulated time(s) T in seconds to render (DDS: waits until the kernel has passed T)")
       ->delimiter(',');
   app.add_option("--state", o.state_csv, "Own ship from a keel batch --out CSV instead of DDS")->check(CLI::ExistingFile);
+  app.add_option("--tracks", o.tracks_csv,
+                 "Own weapons and contacts with their tracks from a keel batch --tracks CSV (with --state)")
+      ->check(CLI::ExistingFile);
   app.add_option("--config", o.config, "Run configuration to take [sea] from (default: the embedded one)")
       ->check(CLI::ExistingFile);
   app.add_option("--sea-state", o.sea_state, "WMO sea state 0..9 (overrides [sea] state)")->check(CLI::Range(0, 9));

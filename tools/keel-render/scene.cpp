@@ -971,6 +971,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   }
   if (!scope) draw_obj(sub, model_of(in.own, n0, e0), {0.14f, 0.15f, 0.16f}, false);
   for (const Contact& c : in.contacts) {
+    if (c.ended) continue;  // detonated, sunk or gone: only the plan view shows its track
     Pose p = c.pose;
     // A surfaced hull rides the sea under it (heave only: the kernel's own wave height).
     if (surfaced(c) && waves != nullptr && !waves->calm()) p.depth_m -= waves->height_m(p.north_m, p.east_m, in.t_s);
@@ -1057,8 +1058,10 @@ FrameStats Renderer::Impl::draw_plan(const FrameInput& in, int w, int h) {
   auto sx = [&](double e) { return fw / 2 + static_cast<float>(e - e0) * scale; };
   auto sy = [&](double n) { return fh / 2 - static_cast<float>(n - n0) * scale; };
   const std::array<float, 4> grid{0.25f, 0.45f, 0.6f, 0.6f}, own{0.4f, 1.0f, 0.5f, 1.0f};
-  // Range rings every 500 m about the own ship, north up.
-  for (double rr = 500.0; rr <= opt.plan_range_m * 1.5; rr += 500.0) {
+  // Range rings about the own ship, north up: every 500 m out to a 3 km range, then 1 km,
+  // then 5 km beyond 10 km (a dozen rings at most across the picture's height).
+  const double ring = opt.plan_range_m <= 3000.0 ? 500.0 : opt.plan_range_m <= 10000.0 ? 1000.0 : 5000.0;
+  for (double rr = ring; rr <= opt.plan_range_m * 1.5; rr += ring) {
     const int n = 128;
     for (int i = 0; i < n; ++i) {
       const double a0 = 2 * kPi * i / n, a1 = 2 * kPi * (i + 1) / n;
@@ -1081,20 +1084,44 @@ FrameStats Renderer::Impl::draw_plan(const FrameInput& in, int w, int h) {
     const Vertex2d d{x - fx * size * 0.6f + fy * size * 0.5f, y - fy * size * 0.6f - fx * size * 0.5f, c[0], c[1], c[2], c[3]};
     ui.insert(ui.end(), {a, b, d});
   };
+  auto cross = [&](const Pose& p, float size, const std::array<float, 4>& c) {
+    const float x = sx(p.east_m), y = sy(p.north_m);
+    line(x - size, y - size, x + size, y + size, 1.5f * px, c);
+    line(x - size, y + size, x + size, y - size, 1.5f * px, c);
+  };
   track(in.own_track, {0.4f, 1.0f, 0.5f, 0.7f});
-  for (const Contact& c : in.contacts) {
-    std::array<float, 4> col{1.0f, 0.4f, 0.3f, 1.0f};
-    float size = 8 * px;
-    if (c.type == ContactType::kShip) col = {0.9f, 0.9f, 0.3f, 1.0f};
-    if (c.type == ContactType::kTorpedo) col = {1.0f, 0.6f, 0.1f, 1.0f}, size = 5 * px;
-    if (c.type == ContactType::kMissile) col = {1.0f, 1.0f, 1.0f, 1.0f}, size = 5 * px;
-    track(c.track, {col[0], col[1], col[2], 0.6f});
-    symbol(c.pose, size, col);
+  // Contacts first, own weapons over them: a weapon's track is drawn solid and opaque in
+  // its kind's colour (torpedo orange, Harpoon cyan, Tomahawk magenta) and ends in a
+  // cross where it detonated or stopped; a contact that ended (sunk) ends in a cross too.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const Contact& c : in.contacts) {
+      const bool weapon = c.weapon != OwnWeapon::kNone;
+      if (weapon != (pass == 1)) continue;
+      std::array<float, 4> col{1.0f, 0.4f, 0.3f, 1.0f};
+      float size = 8 * px;
+      if (c.type == ContactType::kShip) col = {0.9f, 0.9f, 0.3f, 1.0f};
+      if (c.type == ContactType::kTorpedo) col = {1.0f, 0.6f, 0.1f, 1.0f}, size = 5 * px;
+      if (c.type == ContactType::kMissile) col = {1.0f, 1.0f, 1.0f, 1.0f}, size = 5 * px;
+      if (c.weapon == OwnWeapon::kHarpoon) col = {0.3f, 0.9f, 1.0f, 1.0f};
+      if (c.weapon == OwnWeapon::kTomahawk) col = {1.0f, 0.45f, 1.0f, 1.0f};
+      if (weapon) {
+        for (size_t i = 1; i < c.track.size(); ++i) {
+          line(sx(c.track[i - 1][1]), sy(c.track[i - 1][0]), sx(c.track[i][1]), sy(c.track[i][0]), 2.0f * px, col);
+        }
+      } else {
+        track(c.track, {col[0], col[1], col[2], 0.6f});
+      }
+      if (c.ended) {
+        cross(c.pose, size, col);
+      } else {
+        symbol(c.pose, size, col);
+      }
+    }
   }
   symbol(in.own, 10 * px, own);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "PLAN T %.1f S  HDG %05.1f  DEPTH %.1f M  RINGS 500 M", in.t_s, in.own.heading_rad / kDeg,
-                in.own.depth_m);
+  std::snprintf(buf, sizeof buf, "PLAN T %.1f S  HDG %05.1f  DEPTH %.1f M  RINGS %.0f M", in.t_s, in.own.heading_rad / kDeg,
+                in.own.depth_m, ring);
   text(8 * px, fh - 14 * px, 1.5f * px, buf, {0.8f, 0.9f, 1.0f, 1.0f});
   st.triangles = ui.size() / 3;
   flush_ui(w, h);

@@ -20,10 +20,15 @@ struct Pose {
   double roll_rad = 0, pitch_rad = 0, heading_rad = 0;
 };
 
+// An own weapon (from the weapons readout over DDS or a keel batch --tracks CSV).
+enum class OwnWeapon : uint8_t { kNone = 0, kTorpedo = 1, kHarpoon = 2, kTomahawk = 3 };
+
 struct Contact {
   ContactType type = ContactType::kShip;
   Pose pose;
   std::vector<std::array<double, 2>> track;  // north, east (oldest first)
+  OwnWeapon weapon = OwnWeapon::kNone;       // an own weapon in flight (or its track when ended)
+  bool ended = false;  // no longer running (detonated, sunk, gone): the track ends in a cross
 };
 
 struct FrameInput {

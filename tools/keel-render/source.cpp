@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace keel::render {
@@ -114,6 +115,107 @@ std::optional<std::vector<TimedPose>> read_state_csv(const std::string& path, st
   if (out.empty()) {
     error = path + ": no rows";
     return std::nullopt;
+  }
+  return out;
+}
+
+std::optional<TrackSet> TrackSet::read(const std::string& path, std::string& error) {
+  std::ifstream f(path);
+  if (!f) {
+    error = path + ": cannot read";
+    return std::nullopt;
+  }
+  std::string line;
+  if (!std::getline(f, line)) {
+    error = path + ":1: empty file (want a keel batch --tracks CSV)";
+    return std::nullopt;
+  }
+  const auto header = split(line, ',');
+  const char* const want[] = {"t_s", "id", "kind", "north_m", "east_m", "depth_m", "heading_deg", "destroyed"};
+  constexpr size_t kCols = sizeof want / sizeof want[0];
+  size_t col[kCols] = {};
+  for (size_t k = 0; k < kCols; ++k) {
+    bool found = false;
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == want[k]) {
+        col[k] = i;
+        found = true;
+      }
+    }
+    if (!found) {
+      error = path + ":1: no column " + want[k] + " (want a keel batch --tracks CSV)";
+      return std::nullopt;
+    }
+  }
+  TrackSet ts;
+  std::map<std::string, size_t> index;
+  size_t lineno = 1;
+  double prev_t = -1, step = 0;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    const auto cells = split(line, ',');
+    auto at = [&](size_t k) -> const std::string& {
+      static const std::string kNone;
+      return col[k] < cells.size() ? cells[col[k]] : kNone;
+    };
+    double v[kCols] = {};
+    for (size_t k : {size_t{0}, size_t{3}, size_t{4}, size_t{5}, size_t{6}, size_t{7}}) {
+      if (!number(at(k), v[k])) {
+        error = path + ":" + std::to_string(lineno) + ": " + want[k] + ": not a finite number";
+        return std::nullopt;
+      }
+    }
+    const std::string& id = at(1);
+    const std::string& kind = at(2);
+    if (id.empty()) {
+      error = path + ":" + std::to_string(lineno) + ": id: empty";
+      return std::nullopt;
+    }
+    if (kind != "torpedo" && kind != "harpoon" && kind != "tomahawk" && kind != "contact") {
+      error = path + ":" + std::to_string(lineno) + ": kind: '" + kind + "' (torpedo, harpoon, tomahawk or contact)";
+      return std::nullopt;
+    }
+    if (v[0] < prev_t) {
+      error = path + ":" + std::to_string(lineno) + ": t_s: goes back in time";
+      return std::nullopt;
+    }
+    if (v[0] > prev_t && prev_t >= 0 && (step == 0 || v[0] - prev_t < step)) step = v[0] - prev_t;
+    prev_t = v[0];
+    auto [it, fresh] = index.try_emplace(id, ts.entities_.size());
+    if (fresh) ts.entities_.push_back({id, kind, {}, -1});
+    Entity& e = ts.entities_[it->second];
+    if (e.destroyed_t >= 0) continue;  // after the row that marked it destroyed
+    e.rows.push_back({v[0], Pose{v[3], v[4], v[5], 0, 0, v[6] * kDeg}});
+    if (v[7] != 0) e.destroyed_t = v[0];
+  }
+  if (step > 0) ts.interval_s_ = step;
+  return ts;
+}
+
+std::vector<Contact> TrackSet::at(double t_s) const {
+  std::vector<Contact> out;
+  for (const Entity& e : entities_) {
+    if (e.rows.empty() || e.rows.front().t_s > t_s) continue;
+    Contact c;
+    if (e.kind == "torpedo") {
+      c.type = ContactType::kTorpedo;
+      c.weapon = OwnWeapon::kTorpedo;
+    } else if (e.kind == "harpoon" || e.kind == "tomahawk") {
+      c.type = ContactType::kMissile;
+      c.weapon = e.kind == "harpoon" ? OwnWeapon::kHarpoon : OwnWeapon::kTomahawk;
+    } else {
+      // The CSV has no DIS type: a contact near the surface is drawn as a ship.
+      c.type = e.rows.back().pose.depth_m < 10.0 ? ContactType::kShip : ContactType::kSubmarine;
+    }
+    c.pose = interpolate(e.rows, t_s);
+    c.ended = (e.destroyed_t >= 0 && t_s >= e.destroyed_t) || t_s > e.rows.back().t_s + 2.0 * interval_s_;
+    for (const TimedPose& r : e.rows) {
+      if (r.t_s > t_s) break;
+      c.track.push_back({r.pose.north_m, r.pose.east_m});
+    }
+    c.track.push_back({c.pose.north_m, c.pose.east_m});
+    out.push_back(std::move(c));
   }
   return out;
 }

@@ -24,6 +24,29 @@ Pose interpolate(const std::vector<TimedPose>& samples, double t_s);
 // columns, by name). Errors name the file, line and column.
 std::optional<std::vector<TimedPose>> read_state_csv(const std::string& path, std::string& error);
 
+// A keel batch --tracks CSV (app/tracks_writer.hpp: t_s, id, kind, marking, north_m,
+// east_m, depth_m, heading_deg, speed_mps, destroyed; one row per entity per output
+// interval): own weapons (torpedo, harpoon, tomahawk) and contacts with their tracks.
+class TrackSet {
+ public:
+  // Errors name the file, line and column.
+  static std::optional<TrackSet> read(const std::string& path, std::string& error);
+  // Every entity that has started by t_s: where it is (interpolated), its track up to
+  // there, and ended when its rows stopped more than two intervals before t_s (or it was
+  // destroyed): then it stays where its last row put it.
+  [[nodiscard]] std::vector<Contact> at(double t_s) const;
+  [[nodiscard]] size_t size() const { return entities_.size(); }
+
+ private:
+  struct Entity {
+    std::string id, kind;
+    std::vector<TimedPose> rows;
+    double destroyed_t = -1;
+  };
+  std::vector<Entity> entities_;
+  double interval_s_ = 1.0;
+};
+
 // A contact given on the command line: TYPE,NORTH_M,EAST_M,DEPTH_M,HEADING_DEG[,SPEED_MPS]
 // (TYPE submarine|ship|torpedo|missile), moving in a straight line from t = 0.
 struct ScriptedContact {
