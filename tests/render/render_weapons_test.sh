@@ -35,9 +35,9 @@ shot() {  # name, args...
 shot hit --tracks "$T/tracks.csv" --at 300 --plan-range 6500
 shot bare --at 300 --plan-range 6500
 shot running --tracks "$T/tracks.csv" --at 120 --plan-range 6500
-wait $rp
+wait "$rp"
 check "keel-render beside keel run: a plan screenshot at t = 48 s $(head -c 300 "$T/live-r.err")" test -s "$T/live.jsonl"
-wait $kp
+wait "$kp"
 
 tap_run /usr/bin/python3 - "$T" <<'PY'
 import csv, json, math, sys
