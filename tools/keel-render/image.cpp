@@ -55,6 +55,32 @@ bool write_png(const Image& img, const std::string& path, std::string& error) {
   return true;
 }
 
+bool read_png_grey(const std::string& path, int& width, int& height, std::vector<float>& values, std::string& error) {
+  png_image im{};
+  im.version = PNG_IMAGE_VERSION;
+  if (png_image_begin_read_from_file(&im, path.c_str()) == 0) {
+    error = path + ": not a readable PNG (" + im.message + ")";
+    return false;
+  }
+  im.format = PNG_FORMAT_GRAY;  // 8-bit grey: an 8-bit grey file's values as stored
+  if (im.width == 0 || im.height == 0 || im.width > 8192 || im.height > 8192) {
+    png_image_free(&im);
+    error = path + ": " + std::to_string(im.width) + "x" + std::to_string(im.height) + " pixels (1..8192 each way)";
+    return false;
+  }
+  std::vector<uint8_t> px(static_cast<size_t>(im.width) * im.height);
+  if (png_image_finish_read(&im, nullptr, px.data(), 0, nullptr) == 0) {
+    error = path + ": " + im.message;
+    png_image_free(&im);
+    return false;
+  }
+  width = static_cast<int>(im.width);
+  height = static_cast<int>(im.height);
+  values.resize(px.size());
+  for (size_t i = 0; i < px.size(); ++i) values[i] = static_cast<float>(px[i]) / 255.0f;
+  return true;
+}
+
 const std::array<uint8_t, 7>& glyph(char c) {
   static const std::array<uint8_t, 7> kBlank{};
   struct G {

@@ -21,6 +21,10 @@ Image read_pixels(int width, int height);
 // false and `error` when the file cannot be written.
 bool write_png(const Image& img, const std::string& path, std::string& error);
 
+// A grey image as values 0..1 (an 8-bit grey PNG's values as stored; other PNGs are
+// converted to 8-bit grey by libpng), top row first. false and `error` (naming the file) when it cannot be read.
+bool read_png_grey(const std::string& path, int& width, int& height, std::vector<float>& values, std::string& error);
+
 // 5x7 glyph rows (bit 4 = leftmost column) for the characters the overlays print; unknown
 // characters are blank.
 const std::array<uint8_t, 7>& glyph(char c);

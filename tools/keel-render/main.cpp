@@ -60,6 +60,8 @@ struct Options {
   double scope_az = 0, scope_el = 0, zoom = 1.5;
   bool scope_lowered = false;
   double bottom = 200.0;
+  std::string bottom_map;
+  double bottom_cell = 10.0, bottom_relief = 50.0;
   double plan_range = 2000.0;
   double carpet_radius = 1500.0;
   bool no_contact_carpets = false;
@@ -199,6 +201,15 @@ int run(const Options& o) {
   RenderOptions ro;
   ro.view = o.view == "chase" ? View::kChase : o.view == "plan" ? View::kPlan : View::kPeriscope;
   ro.bottom_depth_m = o.bottom;
+  if (!o.bottom_map.empty()) {
+    std::string e;
+    if (!read_png_grey(o.bottom_map, ro.bottom_map.width, ro.bottom_map.height, ro.bottom_map.v, e)) {
+      std::cerr << "keel-render: --bottom-heightmap " << e << '\n';
+      return 3;
+    }
+    ro.bottom_map.cell_m = o.bottom_cell;
+    ro.bottom_map.relief_m = o.bottom_relief;
+  }
   ro.plan_range_m = o.plan_range;
   ro.carpet_radius_m = o.carpet_radius;
   ro.contact_carpets = !o.no_contact_carpets;
@@ -294,6 +305,7 @@ int run(const Options& o) {
     j["horizon_dip_deg"] = st.horizon_dip_deg;
     j["triangles"] = st.triangles;
     j["contact_carpets"] = st.contact_carpets;
+    j["bottom_depth_m"] = st.bottom_depth_m;
     size_t weapons = 0, running = 0;
     for (const Contact& c : in.contacts) {
       if (c.weapon == OwnWeapon::kNone) continue;
@@ -452,6 +464,13 @@ int main(int argc, char** argv) {
   app.add_option("--zoom", o.zoom, "Periscope power: 1.5 (32 deg field) .. 6 (8 deg) (DDS: from the master state)")->check(CLI::Range(1.0, 12.0));
   app.add_flag("--scope-lowered", o.scope_lowered, "Periscope lowered (eye at the top of the sail)");
   app.add_option("--bottom-depth", o.bottom, "Ocean bottom depth, m")->check(CLI::Range(5.0, 11000.0));
+  app.add_option("--bottom-heightmap", o.bottom_map,
+                 "Bottom relief from a grey PNG centred on the origin, north up: white raises the bottom by "
+                 "--bottom-relief above --bottom-depth")
+      ->check(CLI::ExistingFile);
+  app.add_option("--bottom-cell", o.bottom_cell, "Heightmap: metres per pixel")->check(CLI::Range(0.5, 10000.0));
+  app.add_option("--bottom-relief", o.bottom_relief, "Heightmap: metres white stands above black")
+      ->check(CLI::Range(0.0, 11000.0));
   app.add_option("--plan-range", o.plan_range, "Plan view: metres from the centre to the top edge")->check(CLI::Range(50.0, 1e6));
   app.add_option("--carpet-radius", o.carpet_radius, "Wave carpet radius, m (far ocean beyond)")->check(CLI::Range(50.0, 20000.0));
   app.add_flag("--no-contact-carpets", o.no_contact_carpets,

@@ -485,6 +485,32 @@ struct Renderer::Impl {
   std::array<float, 4 * kMaxShaderWaves> wave_u{};
   GLint u_wave = -1, u_nwave = -1, u_center = -1;
   size_t bottom_tris = 0;
+  MeshData bottom_data;  // the heightmap grid (empty when flat)
+  int bottom_n = 0;
+  float bottom_half = 0;
+  double bottom_sn = 1e300, bottom_se = 1e300;  // where its heights were computed for
+
+  // The heightmap grid about the lattice point (sn, se): heights above the base depth and
+  // normals (central differences) once each time the grid moves, not every frame.
+  void update_bottom(double sn, double se) {
+    if (bottom_data.v.empty() || (sn == bottom_sn && se == bottom_se)) return;
+    bottom_sn = sn;
+    bottom_se = se;
+    const BottomMap& bm = opt.bottom_map;
+    auto h = [&](double dn, double de) { return bm.relief_m * bm.value(sn + dn, se + de); };
+    const double d = 0.5 * static_cast<double>(bottom_half) / bottom_n;
+    for (size_t k = 0; k < bottom_data.v.size() / 6; ++k) {
+      float* vx = &bottom_data.v[k * 6];
+      const double de = vx[0], dn = -static_cast<double>(vx[2]);
+      vx[1] = static_cast<float>(h(dn, de));
+      const double gx = (h(dn, de + d) - h(dn, de - d)) / (2 * d), gn = (h(dn + d, de) - h(dn - d, de)) / (2 * d);
+      const Vec3f nrm = Vec3f(static_cast<float>(-gx), 1.0f, static_cast<float>(gn)).normalized();
+      vx[3] = nrm.x(), vx[4] = nrm.y(), vx[5] = nrm.z();
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, bottom.vbo);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bottom_data.v.size() * sizeof(float)),
+                    bottom_data.v.data());
+  }
   std::vector<Vertex2d> ui;
   Vec3f sun = Vec3f(0.35f, 0.55f, -0.75f).normalized();
 
@@ -753,6 +779,26 @@ struct Renderer::Impl {
   FrameStats draw_plan(const FrameInput& in, int w, int h);
 };
 
+double BottomMap::value(double north_m, double east_m) const {
+  if (v.empty() || width < 1 || height < 1) return 0.0;
+  // Cell centres: column c at east (c - (w - 1) / 2) cell, row r at north ((h - 1) / 2 - r) cell.
+  const double fc = east_m / cell_m + 0.5 * (width - 1), fr = 0.5 * (height - 1) - north_m / cell_m;
+  if (fc < -0.5 || fr < -0.5 || fc > width - 0.5 || fr > height - 0.5) return 0.0;
+  const double c = std::clamp(fc, 0.0, static_cast<double>(width - 1));
+  const double r = std::clamp(fr, 0.0, static_cast<double>(height - 1));
+  const int c0 = std::min(static_cast<int>(c), width - 1), r0 = std::min(static_cast<int>(r), height - 1);
+  const int c1 = std::min(c0 + 1, width - 1), r1 = std::min(r0 + 1, height - 1);
+  const double u = c - c0, w = r - r0;
+  auto at = [&](int cc, int rr) {
+    return static_cast<double>(v[static_cast<size_t>(rr) * static_cast<size_t>(width) + static_cast<size_t>(cc)]);
+  };
+  return (1 - w) * ((1 - u) * at(c0, r0) + u * at(c1, r0)) + w * ((1 - u) * at(c0, r1) + u * at(c1, r1));
+}
+
+double bottom_depth_at(const RenderOptions& opt, double north_m, double east_m) {
+  return opt.bottom_depth_m - opt.bottom_map.relief_m * opt.bottom_map.value(north_m, east_m);
+}
+
 Renderer::Renderer() : impl_(new Impl) {}
 Renderer::~Renderer() { delete impl_; }
 
@@ -771,8 +817,11 @@ bool Renderer::init(const RenderOptions& opt, const dynamics::WaveField& waves, 
   if ((m.ui_prog = program(k2dVs, k2dFs, error)) == 0) return false;
   m.build_carpet();
   MeshData b;
-  const float half = 3000.0f;
-  const int n = 60;
+  // Flat: 100 m squares over 6 km. A heightmap: 10 m squares over 1.6 km (the water's 40 m
+  // visibility hides the rest), heights set where the grid moves to (update_bottom).
+  const bool relief = !opt.bottom_map.empty();
+  const float half = relief ? 800.0f : 3000.0f;
+  const int n = relief ? 160 : 60;
   for (int i = 0; i <= n; ++i) {
     for (int j = 0; j <= n; ++j) {
       const float fi = static_cast<float>(i) / static_cast<float>(n), fj = static_cast<float>(j) / static_cast<float>(n);
@@ -787,6 +836,11 @@ bool Renderer::init(const RenderOptions& opt, const dynamics::WaveField& waves, 
   }
   m.bottom_tris = b.i.size() / 3;
   m.bottom.upload(b);
+  if (relief) {
+    m.bottom_data = std::move(b);
+    m.bottom_n = n;
+    m.bottom_half = half;
+  }
   m.sub.upload(submarine_mesh(opt.hull_length_m, opt.hull_diameter_m));
   m.ship.upload(ship_mesh());
   m.torpedo.upload(torpedo_mesh());
@@ -833,6 +887,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   const double wave_here = waves != nullptr ? waves->height_m(eye_ned.x(), eye_ned.y(), in.t_s) : 0.0;
   const bool under = eye_up < wave_here;
   st.eye_up_m = eye_up;
+  st.bottom_depth_m = bottom_depth_at(opt, n0, e0);
   st.eye_above_wave_m = eye_up - wave_here;
   st.fov_v_deg = fovy / kDeg;
   st.horizon_dip_deg = eye_up > 0 ? std::sqrt(2.0 * eye_up / kEarthRadiusM) / kDeg : 0.0;
@@ -967,6 +1022,7 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
     model.block<3, 1>(0, 3) = to_gl(sn - n0, se - e0, opt.bottom_depth_m);
     const float on = static_cast<float>(std::fmod(se, 100.0)), oe = static_cast<float>(std::fmod(-sn, 100.0));
     glUniform2f(glGetUniformLocation(obj_prog, "u_sand_offset"), on, oe);
+    update_bottom(sn, se);
     draw_obj(bottom, model, {0.55f, 0.50f, 0.38f}, true);
   }
   if (!scope) draw_obj(sub, model_of(in.own, n0, e0), {0.14f, 0.15f, 0.16f}, false);

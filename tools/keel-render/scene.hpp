@@ -42,9 +42,23 @@ struct FrameInput {
   double zoom = 1.5;        // periscope power: 1.5 (low) or 6 (high)
 };
 
+// A bottom heightmap: values 0..1 (a grey PNG), one per cell_m square, centred on the NED
+// origin, north up (row 0 the northern edge). Value v raises the bottom v * relief_m above
+// RenderOptions::bottom_depth_m; outside the map the bottom is flat at that depth.
+struct BottomMap {
+  int width = 0, height = 0;
+  std::vector<float> v;  // row-major, top row first
+  double cell_m = 10.0;
+  double relief_m = 50.0;
+  [[nodiscard]] bool empty() const { return v.empty(); }
+  // Bilinear between the cells' centres (clamped at the edges); 0 outside the map.
+  [[nodiscard]] double value(double north_m, double east_m) const;
+};
+
 struct RenderOptions {
   View view = View::kPeriscope;
-  double bottom_depth_m = 200.0;    // flat ocean bottom
+  double bottom_depth_m = 200.0;    // flat ocean bottom (or the heightmap's base)
+  BottomMap bottom_map;             // empty: flat
   double mast_height_m = 17.0;      // raised periscope head above the hull axis
   double mast_lowered_m = 9.0;      // lowered: the top of the sail
   double mast_x_m = 8.0;            // forward of the body origin
@@ -72,7 +86,11 @@ struct FrameStats {
   double horizon_dip_deg = 0;  // geometric dip of the horizon below the eye's level
   double view_heading_deg = 0, view_pitch_deg = 0;
   size_t contact_carpets = 0;  // carpets drawn under surfaced contacts this frame
+  double bottom_depth_m = 0;   // the bottom under the own ship
 };
+
+// The bottom's depth at a point: flat, or raised by the heightmap.
+double bottom_depth_at(const RenderOptions& opt, double north_m, double east_m);
 
 class Renderer {
  public:
