@@ -176,14 +176,15 @@ void add_dis(nlohmann::ordered_json& j, Topology& topo) {
   const int64_t now = dis->last_step_ns();
   for (size_t i = 0; i < table.size() && i < 32; ++i) {
     const net::dis::RemoteEntity& e = table[i];
+    const net::dis::Vec3 pos_ecef = table.pos_ecef(i), pos_ned = table.pos_ned(i);
     list.push_back({{"id", {e.id.site, e.id.application, e.id.entity}},
                     {"marking", net::dis::printable_marking(e.marking)},  // wire text: escaped
                     {"marking_charset", e.marking.charset},
                     {"marking_charset_name", net::dis::marking_charset_name(e.marking.charset)},
                     {"type", {e.type.kind, e.type.domain, e.type.country, e.type.category, e.type.subcategory,
                               e.type.specific, e.type.extra}},
-                    {"ecef_m", {e.pos_ecef_m.x(), e.pos_ecef_m.y(), e.pos_ecef_m.z()}},
-                    {"ned_m", {e.pos_ned_m.x(), e.pos_ned_m.y(), e.pos_ned_m.z()}},
+                    {"ecef_m", {pos_ecef.x(), pos_ecef.y(), pos_ecef.z()}},
+                    {"ned_m", {pos_ned.x(), pos_ned.y(), pos_ned.z()}},
                     {"age_s", static_cast<double>(now - e.t_update_ns) * 1e-9},
                     {"sender_time_s", e.sender_time_s(now)},
                     {"dr_algorithm", e.dr.algorithm},
@@ -342,7 +343,7 @@ nlohmann::ordered_json weapons_object(Topology& topo) {
     const auto& table = topo.dis()->remote_entities();
     for (size_t i = 0; i < table.size(); ++i) {
       kernel::Contact c;
-      net::dis::contact_of(table[i], dynamics::NedOrigin(), c);
+      net::dis::contact_of(table, i, dynamics::NedOrigin(), c);
       cs.push_back({{"marking", std::string(c.marking_view())},
                     {"entity", std::to_string(c.site) + ":" + std::to_string(c.application) + ":" + std::to_string(c.entity)},
                     {"destroyed", c.destroyed}});

@@ -303,7 +303,7 @@ void Bridge::emit(const kernel::TickContext& ctx) noexcept {
           m.remote_next = 0;
           if (k >= n) break;  // small table: each entity at most once per tick
         }
-        copy_remote(table[m.remote_next++], ctx.sim_time_ns + ctx.dt_ns, m.remote_scratch);
+        copy_remote(table, m.remote_next++, ctx.sim_time_ns + ctx.dt_ns, m.remote_scratch);
         m.remote_scratch.pass = m.remote_pass;
         m.remote_ring.push(m.remote_scratch);
         ++m.handed_off[idx(Topic::kRemoteEntities)];

@@ -199,7 +199,10 @@ void fill_sensor_readout(const kernel::sensors::SensorReadout& a, keel_msgs_msg_
   sb.speed_sigma_kn = so.speed_sigma_kn;
 }
 
-void copy_remote(const net::dis::RemoteEntity& e, int64_t t_sample_ns, RemoteRecord& r) noexcept {
+void copy_remote(const net::dis::EntityTable& table, size_t ei, int64_t t_sample_ns, RemoteRecord& r) noexcept {
+  const net::dis::RemoteEntity& e = table[ei];
+  const net::dis::Vec3 pos_ecef = table.pos_ecef(ei), pos_ned = table.pos_ned(ei);
+  const net::dis::Mat3 rot = table.r_ecef_from_body(ei);
   r.end_of_pass = false;
   r.t_sample_ns = t_sample_ns;
   r.site = e.id.site;
@@ -223,12 +226,12 @@ void copy_remote(const net::dis::RemoteEntity& e, int64_t t_sample_ns, RemoteRec
   r.dr_algorithm = e.dr.algorithm;
   for (Eigen::Index i = 0; i < 3; ++i) {
     const auto k = static_cast<size_t>(i);
-    r.pos_ecef_m[k] = e.pos_ecef_m(i);
-    r.pos_ned_m[k] = e.pos_ned_m(i);
+    r.pos_ecef_m[k] = pos_ecef(i);
+    r.pos_ned_m[k] = pos_ned(i);
     r.v0[k] = e.dr.v0_mps(i);
     r.a0[k] = e.dr.a0_mps2(i);
     r.w[k] = e.dr.w_body_rps(i);
-    for (Eigen::Index j = 0; j < 3; ++j) r.r_ecef_from_body[k * 3 + static_cast<size_t>(j)] = e.r_ecef_from_body(i, j);
+    for (Eigen::Index j = 0; j < 3; ++j) r.r_ecef_from_body[k * 3 + static_cast<size_t>(j)] = rot(i, j);
   }
 }
 

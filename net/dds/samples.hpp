@@ -39,7 +39,7 @@ struct RemoteRecord {
   std::array<double, 9> r_ecef_from_body{};  // row-major
 };
 // Kernel thread: copies (no conversions).
-void copy_remote(const net::dis::RemoteEntity& e, int64_t t_sample_ns, RemoteRecord& out) noexcept;
+void copy_remote(const net::dis::EntityTable& table, size_t i, int64_t t_sample_ns, RemoteRecord& out) noexcept;
 // dds-pub: the sample, with geodetic position and Euler angles (ECEF and NED) derived.
 void fill_remote_entity(const RemoteRecord& r, RemoteEntityMsg& out) noexcept;
 

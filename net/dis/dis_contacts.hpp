@@ -22,6 +22,6 @@ class DisContacts final : public kernel::ContactList {
 };
 
 // One entity as a contact (velocity: the DR linear velocity, world or body axes by algorithm).
-void contact_of(const RemoteEntity& e, const dynamics::NedOrigin& origin, kernel::Contact& out) noexcept;
+void contact_of(const EntityTable& table, size_t i, const dynamics::NedOrigin& origin, kernel::Contact& out) noexcept;
 
 }  // namespace keel::net::dis

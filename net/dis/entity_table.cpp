@@ -1,6 +1,7 @@
 // Remote entity table (see entity_table.hpp).
 #include "net/dis/entity_table.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace keel::net::dis {
@@ -32,6 +33,11 @@ EntityTable::EntityTable(size_t capacity, int64_t timeout_ns, const dynamics::Ne
     : timeout_ns_(timeout_ns), resync_ns_(resync_ns), resync_updates_(resync_updates), origin_(origin) {
   if (capacity < 1 || capacity > kMaxCapacity) throw std::invalid_argument("entity table capacity out of range");
   entities_.resize(capacity);
+  for (auto* v : {&p0x_, &p0y_, &p0z_, &vx_, &vy_, &vz_, &ax_, &ay_, &az_, &px_, &py_, &pz_, &nx_, &ny_, &nz_}) {
+    v->assign(capacity, 0.0);
+  }
+  t_upd_.assign(capacity, 0);
+  alg_.assign(capacity, 0);
   size_t slots = 1;
   while (slots < 2 * capacity) slots <<= 1;
   index_.assign(slots, kEmpty);
@@ -74,15 +80,61 @@ void EntityTable::remove_at(size_t i) noexcept {
   if (i != last) {
     const size_t s = slot_of(entities_[last].id);
     entities_[i] = entities_[last];
+    move_hot(i, last);
     index_[s] = static_cast<uint32_t>(i);
   }
   --count_;
 }
 
-void EntityTable::dead_reckon_one(RemoteEntity& e, int64_t t_ns) const noexcept {
+void EntityTable::move_hot(size_t to, size_t from) noexcept {
+  for (auto* v : {&p0x_, &p0y_, &p0z_, &vx_, &vy_, &vz_, &ax_, &ay_, &az_, &px_, &py_, &pz_, &nx_, &ny_, &nz_}) {
+    (*v)[to] = (*v)[from];
+  }
+  t_upd_[to] = t_upd_[from];
+  alg_[to] = alg_[from];
+}
+
+// The world-axes terms of algorithms 0-5 as the SoA loop uses them: P = P0 + V t + A t^2/2
+// with V = A = 0 where the algorithm has none (static, 0, unknown: held at P0), A = 0 for 2-3.
+void EntityTable::set_hot(size_t i) noexcept {
+  const RemoteEntity& e = entities_[i];
+  const uint8_t a = e.dr.algorithm;
+  const bool moves = a >= 2 && a <= 5, accel = a == 4 || a == 5;
+  p0x_[i] = e.dr.p0_ecef_m.x();
+  p0y_[i] = e.dr.p0_ecef_m.y();
+  p0z_[i] = e.dr.p0_ecef_m.z();
+  vx_[i] = moves ? e.dr_cache.v.x() : 0.0;
+  vy_[i] = moves ? e.dr_cache.v.y() : 0.0;
+  vz_[i] = moves ? e.dr_cache.v.z() : 0.0;
+  ax_[i] = accel ? e.dr_cache.a.x() : 0.0;
+  ay_[i] = accel ? e.dr_cache.a.y() : 0.0;
+  az_[i] = accel ? e.dr_cache.a.z() : 0.0;
+  t_upd_[i] = e.t_update_ns;
+  alg_[i] = a;
+}
+
+void EntityTable::dead_reckon_one(size_t i, int64_t t_ns) noexcept {
+  const RemoteEntity& e = entities_[i];
   const double t = static_cast<double>(t_ns - e.t_update_ns) * 1e-9;
-  dead_reckon(e.dr, e.dr_cache, t, e.pos_ecef_m, e.r_ecef_from_body);
-  e.pos_ned_m = origin_.ned_from_ecef(e.pos_ecef_m);
+  Vec3 pos;
+  Mat3 r;
+  dead_reckon(e.dr, e.dr_cache, t, pos, r);
+  const Vec3 ned = origin_.ned_from_ecef(pos);
+  px_[i] = pos.x();
+  py_[i] = pos.y();
+  pz_[i] = pos.z();
+  nx_[i] = ned.x();
+  ny_[i] = ned.y();
+  nz_[i] = ned.z();
+}
+
+Mat3 EntityTable::r_ecef_from_body(size_t i) const noexcept {
+  const RemoteEntity& e = entities_[i];
+  const int64_t at = e.steps_at_update == steps_ ? e.t_update_ns : step_ns_;
+  Vec3 pos;
+  Mat3 r;
+  dead_reckon(e.dr, e.dr_cache, static_cast<double>(at - e.t_update_ns) * 1e-9, pos, r);
+  return r;
 }
 
 Status EntityTable::update(const EntityState& es, int64_t t_ns) noexcept {
@@ -133,7 +185,10 @@ Status EntityTable::update(const EntityState& es, int64_t t_ns) noexcept {
   ++e->updates;
   e->dr = dr_state_from(es);
   e->dr_cache = make_cache(e->dr);
-  dead_reckon_one(*e, t_ns);
+  e->steps_at_update = steps_;
+  const auto i = static_cast<size_t>(e - entities_.data());
+  set_hot(i);
+  dead_reckon_one(i, t_ns);
 
   kernel::StateHasher h(digest_);
   h.u64(1);
@@ -162,21 +217,50 @@ Status EntityTable::update(const EntityState& es, int64_t t_ns) noexcept {
 }
 
 void EntityTable::step(int64_t t_ns) noexcept {
+  step_ns_ = t_ns;
+  ++steps_;
+  // Timeouts first (over the update times alone), in index order as before.
   size_t i = 0;
   while (i < count_) {
-    RemoteEntity& e = entities_[i];
-    if (t_ns - e.t_update_ns > timeout_ns_) {
+    if (t_ns - t_upd_[i] > timeout_ns_) {
       kernel::StateHasher h(digest_);
       h.u64(2);
-      h.u64(key(e.id));
+      h.u64(key(entities_[i].id));
       h.i64(t_ns);
       digest_ = h.digest();
       ++timed_out_;
       remove_at(i);  // the last entity moves to i: look at i again
       continue;
     }
-    dead_reckon_one(e, t_ns);
     ++i;
+  }
+  const size_t n = count_;
+  const int64_t* tu = t_upd_.data();
+  // P = (P0 + t V) + (t^2/2) A, then NED = R (P - O): the same operations, in the same order,
+  // as dead_reckon() and NedOrigin::ned_from_ecef() (so the same bits), over plain arrays.
+  const double *p0x = p0x_.data(), *p0y = p0y_.data(), *p0z = p0z_.data();
+  const double *vx = vx_.data(), *vy = vy_.data(), *vz = vz_.data();
+  const double *ax = ax_.data(), *ay = ay_.data(), *az = az_.data();
+  double *px = px_.data(), *py = py_.data(), *pz = pz_.data();
+  double *nx = nx_.data(), *ny = ny_.data(), *nz = nz_.data();
+  for (size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(t_ns - tu[k]) * 1e-9;
+    const double hh = 0.5 * t * t;
+    const double x = p0x[k] + t * vx[k] + hh * ax[k];
+    const double y = p0y[k] + t * vy[k] + hh * ay[k];
+    const double z = p0z[k] + t * vz[k] + hh * az[k];
+    px[k] = x;
+    py[k] = y;
+    pz[k] = z;
+    const Vec3 ned = origin_.ned_from_ecef(Vec3(x, y, z));  // Eigen's own order of the 3x3 product
+    nx[k] = ned.x();
+    ny[k] = ned.y();
+    nz[k] = ned.z();
+  }
+  // Body-axes algorithms (6-9): the full formulas over what the loop above gave them.
+  const uint8_t* alg = alg_.data();
+  for (size_t k = 0; k < n; ++k) {
+    if (alg[k] >= 6 && alg[k] <= 9) dead_reckon_one(k, t_ns);
   }
 }
 

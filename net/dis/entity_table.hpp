@@ -11,7 +11,15 @@
 //    one consistent earlier timeline (each not behind the one before): a peer that
 //    restarted, or one PDU forged far ahead, never locks an entity (net/dis/README.md).
 //  - step(t_ns): dead-reckons every entity to t_ns and drops those not refreshed within the
-//    timeout (2.4 x heartbeat by default). Cost is O(count), no allocation.
+//    timeout (2.4 x heartbeat by default). Cost is O(count), no allocation. The per-tick
+//    state is kept apart from the ~700-byte entity records: positions live in parallel
+//    arrays (structure of arrays: p0, v, a, update time in; ECEF and NED positions out), so a
+//    tick streams ~130 bytes an entity over plain arrays instead of ~700; the world-axes
+//    algorithms 0-5 take that loop, the body-axes ones (6-9) their own pass. Orientation is
+//    dead-reckoned on demand (r_ecef_from_body(): the readers that need it look at a few
+//    entities a tick), from the same state and time, so it is what step() would have given.
+//    Results are bit-identical to dead_reckon() + NedOrigin::ned_from_ecef()
+//    (tests/net/dis_entity_table_test.cpp).
 //  - Readers (periscope, weapons) see entities by index 0..size()-1 through const access;
 //    the order is deterministic (a function of the inputs), but indices change when an
 //    entity is dropped (the last entity moves into the hole).
@@ -21,6 +29,7 @@
 #pragma once
 
 #include <cstddef>
+#include <climits>
 #include <cstdint>
 #include <vector>
 
@@ -47,10 +56,9 @@ struct RemoteEntity {
   uint32_t alt_count = 0;      // consecutive consistent refused PDUs on that timeline
   DrState dr;
   DrCache dr_cache;
-  // Dead-reckoned now (after the last step()).
-  Vec3 pos_ecef_m{0, 0, 0};
-  Mat3 r_ecef_from_body = Mat3::Identity();
-  Vec3 pos_ned_m{0, 0, 0};  // about the run's NED origin
+  // The dead-reckoned values (EntityTable::pos_ecef(), pos_ned(), r_ecef_from_body()) are
+  // at the last step()'s time, or at t_update_ns if no step() came after the update.
+  uint64_t steps_at_update = 0;  // the table's step count when this update was taken
   // The sender's timestamp extrapolated to now (seconds past its hour), for cross-checks.
   [[nodiscard]] double sender_time_s(int64_t now_ns) const noexcept {
     return timestamp_seconds_past_hour(last_timestamp) + static_cast<double>(now_ns - t_update_ns) * 1e-9;
@@ -76,6 +84,17 @@ class EntityTable {
   [[nodiscard]] const RemoteEntity& operator[](size_t i) const noexcept { return entities_[i]; }
   // nullptr when absent.
   [[nodiscard]] const RemoteEntity* find(const EntityId& id) const noexcept;
+  // Dead-reckoned now (after the last step() or the entity's update): by index or by the
+  // entity (a reference from operator[] or find()).
+  [[nodiscard]] Vec3 pos_ecef(size_t i) const noexcept { return {px_[i], py_[i], pz_[i]}; }
+  [[nodiscard]] Vec3 pos_ned(size_t i) const noexcept { return {nx_[i], ny_[i], nz_[i]}; }  // about the origin
+  [[nodiscard]] Mat3 r_ecef_from_body(size_t i) const noexcept;
+  [[nodiscard]] size_t index_of(const RemoteEntity& e) const noexcept {
+    return static_cast<size_t>(&e - entities_.data());
+  }
+  [[nodiscard]] Vec3 pos_ecef(const RemoteEntity& e) const noexcept { return pos_ecef(index_of(e)); }
+  [[nodiscard]] Vec3 pos_ned(const RemoteEntity& e) const noexcept { return pos_ned(index_of(e)); }
+  [[nodiscard]] Mat3 r_ecef_from_body(const RemoteEntity& e) const noexcept { return r_ecef_from_body(index_of(e)); }
 
   [[nodiscard]] uint64_t inserted() const noexcept { return inserted_; }
   [[nodiscard]] uint64_t timed_out() const noexcept { return timed_out_; }
@@ -89,9 +108,18 @@ class EntityTable {
   [[nodiscard]] size_t slot_of(const EntityId& id) const noexcept;  // index_ slot or npos
   void erase_slot(size_t slot) noexcept;
   void remove_at(size_t i) noexcept;
-  void dead_reckon_one(RemoteEntity& e, int64_t t_ns) const noexcept;
+  void dead_reckon_one(size_t i, int64_t t_ns) noexcept;  // the full formulas (any algorithm)
+  void set_hot(size_t i) noexcept;                          // the SoA inputs from entities_[i]
+  void move_hot(size_t to, size_t from) noexcept;
 
   std::vector<RemoteEntity> entities_;  // dense [0, count_)
+  // Structure of arrays, dense [0, count_) like entities_ (see the contract above).
+  std::vector<int64_t> t_upd_;                                   // entities_[i].t_update_ns
+  std::vector<double> p0x_, p0y_, p0z_, vx_, vy_, vz_, ax_, ay_, az_;  // world-axes terms (0 if unused)
+  std::vector<double> px_, py_, pz_, nx_, ny_, nz_;              // out: ECEF and NED positions
+  std::vector<uint8_t> alg_;                                     // entities_[i].dr.algorithm
+  int64_t step_ns_ = INT64_MIN;                                  // the last step()'s time
+  uint64_t steps_ = 0;                                           // step() calls so far
   std::vector<uint32_t> index_;         // open addressing, linear probing -> entity index
   size_t mask_ = 0;
   size_t count_ = 0;

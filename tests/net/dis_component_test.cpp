@@ -152,8 +152,8 @@ TEST(DisComponent, RemoteEntityStateFillsTheContactList) {
   const RemoteEntity* e = t.find({9, 9, 100});
   CHECK(e != nullptr);
   STRCMP_EQUAL("CONTACT", std::string(e->marking.view()).c_str());
-  DOUBLES_EQUAL(1000.0, e->pos_ned_m.x(), 1e-6);
-  DOUBLES_EQUAL(200.0, e->pos_ned_m.y(), 1e-6);
+  DOUBLES_EQUAL(1000.0, t.pos_ned(*e).x(), 1e-6);
+  DOUBLES_EQUAL(200.0, t.pos_ned(*e).y(), 1e-6);
 }
 
 TEST(DisComponent, OwnEchoesAndOtherExercisesAreIgnoredAndCounted) {
@@ -310,11 +310,11 @@ TEST(DisComponent, TwoShipsDeadReckonEachOtherWithinTheThreshold) {
       }
       if (const RemoteEntity* e = b.dis->remote_entities().find({7, 11, 1})) {
         const dynamics::Vec3 truth(a.own.pos_ecef_m[0], a.own.pos_ecef_m[1], a.own.pos_ecef_m[2]);
-        worst_ab = std::fmax(worst_ab, (e->pos_ecef_m - truth).norm());
+        worst_ab = std::fmax(worst_ab, (b.dis->remote_entities().pos_ecef(*e) - truth).norm());
       }
       if (const RemoteEntity* e = a.dis->remote_entities().find({7, 11, 2})) {
         const dynamics::Vec3 truth(b.own.pos_ecef_m[0], b.own.pos_ecef_m[1], b.own.pos_ecef_m[2]);
-        worst_ba = std::fmax(worst_ba, (e->pos_ecef_m - truth).norm());
+        worst_ba = std::fmax(worst_ba, (a.dis->remote_entities().pos_ecef(*e) - truth).norm());
       }
     }
     LONGS_EQUAL(1, a.dis->remote_entities().size());
@@ -523,13 +523,13 @@ TEST(DisComponent, OnePduFarAheadDoesNotLockAnEntity) {
   s.ticks(4);  // ticks 0..3: the forged PDU (tick 2) and one genuine (tick 3) refused
   const RemoteEntity* e = s.dis->remote_entities().find(id);
   CHECK(e != nullptr);
-  DOUBLES_EQUAL(999.0, e->pos_ned_m.x(), 1e-3);
+  DOUBLES_EQUAL(999.0, s.dis->remote_entities().pos_ned(*e).x(), 1e-3);
   s.ticks(2);  // ticks 4, 5: the 3rd consistent genuine PDU retakes the entity
   e = s.dis->remote_entities().find(id);
-  DOUBLES_EQUAL(3.0, e->pos_ned_m.x(), 1e-3);
+  DOUBLES_EQUAL(3.0, s.dis->remote_entities().pos_ned(*e).x(), 1e-3);
   s.ticks(3);
   e = s.dis->remote_entities().find(id);
-  DOUBLES_EQUAL(5.0, e->pos_ned_m.x(), 1e-3);
+  DOUBLES_EQUAL(5.0, s.dis->remote_entities().pos_ned(*e).x(), 1e-3);
   LONGS_EQUAL(2, s.dis->stats().out_of_order);
   LONGS_EQUAL(1, s.dis->remote_entities().resynced());
 }
@@ -546,7 +546,7 @@ TEST(DisComponent, RestartedPeerIsTakenBackAfterTheResyncWait) {
   r.ticks(103);
   const RemoteEntity* e = r.dis->remote_entities().find(id);
   CHECK(e != nullptr);
-  DOUBLES_EQUAL(50.0, e->pos_ned_m.x(), 1e-3);
+  DOUBLES_EQUAL(50.0, r.dis->remote_entities().pos_ned(*e).x(), 1e-3);
   LONGS_EQUAL(0, r.dis->stats().out_of_order);
   LONGS_EQUAL(1, r.dis->remote_entities().resynced());
 }

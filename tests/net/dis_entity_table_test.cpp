@@ -1,6 +1,9 @@
 // Remote entity table: insert/refresh/timeout, capacity, ordering, index integrity under
 // churn (against std::map), dead reckoning on step, and no allocation in the run phase.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <map>
 #include <numbers>
 
@@ -42,9 +45,9 @@ TEST(DisEntityTable, InsertsRefreshesAndDeadReckons) {
   CHECK(e != nullptr);
   LONGS_EQUAL(2, e->updates);
   t.step(3 * kS);  // 2 s after the last update at 2 m/s north, 1 m/s east
-  DOUBLES_EQUAL(300.0 + 4.0, e->pos_ned_m.x(), 1e-3);
-  DOUBLES_EQUAL(2.0, e->pos_ned_m.y(), 1e-3);
-  DOUBLES_EQUAL(50.0, e->pos_ned_m.z(), 1e-3);
+  DOUBLES_EQUAL(300.0 + 4.0, t.pos_ned(*e).x(), 1e-3);
+  DOUBLES_EQUAL(2.0, t.pos_ned(*e).y(), 1e-3);
+  DOUBLES_EQUAL(50.0, t.pos_ned(*e).z(), 1e-3);
   DOUBLES_EQUAL(3.0, e->sender_time_s(3 * kS), 1e-5);
   CHECK(t.find({1, 2, 4}) == nullptr);
 }
@@ -119,4 +122,57 @@ TEST(DisEntityTable, UpdateAndStepNeverAllocate) {
   for (int k = 1; k <= 20; ++k) t.step(k * kS / 50);
   t.clear();
   UNSIGNED_LONGLONGS_EQUAL(0, keel::alloc::delta(before).allocs);
+}
+
+// The table's structure-of-arrays step gives the same bits as the full formulas
+// (dead_reckon() with its cache, then NedOrigin::ned_from_ecef()) for every algorithm 0..9
+// and an unknown one, through updates, steps and a removal that moves entities.
+TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
+  EntityTable t(10'000, 30 * kS, kOrigin);
+  auto make = [](uint16_t ent, uint8_t alg) {
+    EntityState p = es(1, 1, ent);
+    p.dr.algorithm = alg;
+    p.velocity_mps = {1.5f + static_cast<float>(ent) * 0.01f, -2.25f, 0.1f};
+    p.dr.accel_mps2 = {0.01f, 0.02f, -0.003f};
+    p.dr.ang_vel_rps = {0.001f * static_cast<float>(ent % 7), 0.002f, 0.05f + (ent % 3 == 0 ? 1.0f : 0.0f)};
+    p.orientation = {0.5f + 0.1f * static_cast<float>(ent % 5), -0.1f, 0.05f};
+    return p;
+  };
+  uint16_t ent = 1;
+  for (int rep = 0; rep < 3; ++rep) {
+    for (uint8_t alg = 0; alg <= 10; ++alg) (void)t.update(make(ent++, alg), 0);
+  }
+  (void)t.update(make(3, 4), kS / 2);  // a refresh at another time
+  size_t compared = 0, differ = 0;
+  for (int64_t now = kS / 50; now <= 5 * kS; now += kS / 3) {
+    t.step(now);
+    if (now > 2 * kS) (void)t.update(make(40, 8), now);  // an update between steps
+    for (size_t i = 0; i < t.size(); ++i) {
+      const RemoteEntity& e = t[i];
+      // What the old per-entity step computed: at the step's time, or at the update's for an
+      // entity updated after the step (t may be negative for an update stamped later).
+      const bool fresh = e.t_update_ns == now && e.updates > 1;
+      const double dt = fresh ? 0.0 : static_cast<double>(now - e.t_update_ns) * 1e-9;
+      Vec3 pos;
+      Mat3 r;
+      dead_reckon(e.dr, e.dr_cache, dt, pos, r);
+      const Vec3 ned = kOrigin.ned_from_ecef(pos);
+      const Vec3 gp = t.pos_ecef(i), gn = t.pos_ned(i);
+      const Mat3 gr = t.r_ecef_from_body(e);
+      ++compared;
+      if (std::memcmp(gp.data(), pos.data(), sizeof(double) * 3) != 0 ||
+          std::memcmp(gn.data(), ned.data(), sizeof(double) * 3) != 0 ||
+          std::memcmp(gr.data(), r.data(), sizeof(double) * 9) != 0) {
+        if (++differ <= 5) {
+          std::printf("entity %u algorithm %u at %lld ns: [%d %d %d] ecef %.17g %.17g %.17g vs %.17g %.17g %.17g, ned %.17g vs %.17g\n",
+                      e.id.entity, e.dr.algorithm, static_cast<long long>(now),
+                      std::memcmp(gp.data(), pos.data(), 24) != 0, std::memcmp(gn.data(), ned.data(), 24) != 0,
+                      std::memcmp(gr.data(), r.data(), 72) != 0, gp.x(), gp.y(), gp.z(), pos.x(),
+                      pos.y(), pos.z(), gn.x(), ned.x());
+        }
+      }
+    }
+  }
+  CHECK(compared > 300);
+  LONGS_EQUAL(0, differ);
 }

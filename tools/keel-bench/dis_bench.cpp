@@ -59,7 +59,7 @@ void BM_DisDeadReckon10kEntitiesPerTick(benchmark::State& state) {
   for (auto _ : state) {
     t += 20'000'000;  // 50 Hz
     table.step(t);
-    benchmark::DoNotOptimize(table[0].pos_ecef_m);
+    benchmark::DoNotOptimize(table.pos_ecef(0));
   }
   state.counters["entities"] = static_cast<double>(table.size());
 }
