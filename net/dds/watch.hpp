@@ -42,6 +42,23 @@ struct WatchMaster {
   bool valid = false;
   int64_t t_sample_ns = 0;
   std::array<double, kernel::kFieldCount> controls{};  // kernel::Field order (MasterState_ controls[])
+  // Own weapons in flight (MasterState_ weapons.flights, the first flights_shown).
+  struct Flight {
+    uint16_t site = 0, application = 0, entity = 0;
+    uint8_t kind = 0;  // 1 torpedo, 2 harpoon, 3 tomahawk
+    double north_m = 0, east_m = 0, up_m = 0, heading_deg = 0, speed_kn = 0;
+  };
+  size_t flights_shown = 0;
+  std::array<Flight, 16> flights{};
+};
+
+// An own weapon's track as this watcher saw it in the master state (one point per 2 m run).
+struct WatchFlightTrack {
+  uint16_t site = 0, application = 0, entity = 0;
+  uint8_t kind = 0;          // 1 torpedo, 2 harpoon, 3 tomahawk
+  bool in_flight = false;    // in the newest master state (false: detonated or gone)
+  WatchMaster::Flight last;  // where it was last seen
+  std::vector<std::array<double, 3>> points;  // north, east, up (oldest first, at most kFlightPoints)
 };
 
 struct WatchCounts {
@@ -62,6 +79,9 @@ class Watcher {
   [[nodiscard]] std::vector<WatchVehicle> vehicle_history() const;
   [[nodiscard]] std::vector<WatchEntity> entities() const;
   [[nodiscard]] WatchMaster master() const;
+  static constexpr size_t kFlightPoints = 4000;
+  // Every own weapon seen in flight since the watcher started, with its track.
+  [[nodiscard]] std::vector<WatchFlightTrack> flight_tracks() const;
   [[nodiscard]] WatchCounts counts() const;
 
   struct Impl;
