@@ -57,11 +57,20 @@ pids+=($!)
 kr=$!
 pids+=($kr)
 for _ in $(seq 100); do grep -q "dds on domain" "$T/run.err" 2>/dev/null && [[ -s $T/disk/run.log ]] && break; sleep 0.1; done
-# Both listeners have a sample from before the disk fills (DDS discovery can take seconds).
-for _ in $(seq 80); do [[ -s $T/health.jsonl && -s $T/master.jsonl ]] && break; sleep 0.1; done
+# Both listeners have a sample from before the disk fills (DDS discovery can take seconds), and
+# health has reported a tick past 0: the tick reached before the fill is then known (under load
+# the first sample seen can be tick 0's, and the replay check below needs a tick > 0).
+health_tick() {
+  $py -c 'import json,sys; print(max([json.loads(l).get("tick", 0) for l in open(sys.argv[1]) if l.strip()] or [0]))' \
+    "$T/health.jsonl" 2>/dev/null || echo 0
+}
+for _ in $(seq 150); do
+  [[ -s $T/health.jsonl && -s $T/master.jsonl ]] && (($(health_tick) > 0)) && break
+  sleep 0.1
+done
 check "health and master state arrive before the disk fills" test -s "$T/health.jsonl" -a -s "$T/master.jsonl"
 # Fill the disk while keel runs; the tick reached just before it (health), for the replay.
-tick_before=$($py -c 'import json,sys; print(max([json.loads(l).get("tick", 0) for l in open(sys.argv[1]) if l.strip()] or [0]))' "$T/health.jsonl" 2>/dev/null)
+tick_before=$(health_tick)
 dd if=/dev/zero of="$T/disk/fill" bs=64k 2>/dev/null
 alarm_while_running=no
 for _ in $(seq 100); do
