@@ -54,7 +54,7 @@ void CsvWriter::freeze() {
     std::fprintf(f_, "%s\n", kHeader);
   }
   push(own_);  // the initial state (t = 0)
-  next_ns_ = interval_ns_;
+  schedule_.start(0);
   thread_ = std::thread([this] {
     kernel::name_this_thread("keel-csv");
     run();
@@ -86,10 +86,8 @@ void CsvWriter::push(const kernel::OwnShip& o) noexcept {
 }
 
 void CsvWriter::emit(const kernel::TickContext& /*ctx*/) noexcept {
-  if (own_.t_sample_ns + 1 < next_ns_) return;  // 1 ns slack against rounding of dt
+  if (!schedule_.due(own_.t_sample_ns)) return;
   push(own_);
-  next_ns_ += interval_ns_ > 0 ? interval_ns_ : 1;
-  if (next_ns_ <= own_.t_sample_ns) next_ns_ = own_.t_sample_ns + (interval_ns_ > 0 ? interval_ns_ : 1);
 }
 
 void CsvWriter::run() {

@@ -34,6 +34,7 @@
 #include <string>
 #include <thread>
 
+#include "app/output_schedule.hpp"
 #include "kernel/component.hpp"
 #include "kernel/ownship.hpp"
 #include "kernel/spsc_ring.hpp"
@@ -67,14 +68,13 @@ class CsvWriter final : public kernel::Component {
 
  private:
   CsvWriter(std::FILE* f, const kernel::OwnShip& own, int64_t interval_ns)
-      : f_(f), own_(own), interval_ns_(interval_ns) {}
+      : f_(f), own_(own), schedule_(interval_ns) {}
   using ForceRow = std::array<double, kForceColumns>;
   void push(const kernel::OwnShip& o) noexcept;
   void run();
   std::FILE* f_;
   const kernel::OwnShip& own_;
-  int64_t interval_ns_;
-  int64_t next_ns_ = 0;
+  OutputSchedule schedule_;
   kernel::SpscRing<kernel::OwnShip, 4096> ring_;
   const kernel::Vehicle* forces_ = nullptr;
   std::unique_ptr<kernel::SpscRing<ForceRow, 4096>> force_ring_;  // with forces_ only

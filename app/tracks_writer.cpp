@@ -47,7 +47,7 @@ TracksWriter::~TracksWriter() {
 void TracksWriter::freeze() {
   std::fprintf(f_, "%s\n", kHeader);
   sample(own_.t_sample_ns);
-  next_ns_ = own_.t_sample_ns + interval_ns_;
+  schedule_.start(own_.t_sample_ns);
   thread_ = std::thread([this] {
     kernel::name_this_thread("keel-tracks");
     run();
@@ -104,10 +104,8 @@ void TracksWriter::sample(int64_t t_ns) noexcept {
 }
 
 void TracksWriter::emit(const kernel::TickContext& /*ctx*/) noexcept {
-  if (own_.t_sample_ns + 1 < next_ns_) return;  // 1 ns slack against rounding of dt
+  if (!schedule_.due(own_.t_sample_ns)) return;
   sample(own_.t_sample_ns);
-  next_ns_ += interval_ns_ > 0 ? interval_ns_ : 1;
-  if (next_ns_ <= own_.t_sample_ns) next_ns_ = own_.t_sample_ns + (interval_ns_ > 0 ? interval_ns_ : 1);
 }
 
 void TracksWriter::run() {

@@ -22,6 +22,7 @@
 #include <string>
 #include <thread>
 
+#include "app/output_schedule.hpp"
 #include "kernel/component.hpp"
 #include "kernel/contacts.hpp"
 #include "kernel/ownship.hpp"
@@ -65,7 +66,7 @@ class TracksWriter final : public kernel::Component {
  private:
   TracksWriter(std::FILE* f, const kernel::OwnShip& own, const kernel::weapons::WeaponsComponent* weapons,
                const kernel::ContactList* contacts, int64_t interval_ns)
-      : f_(f), own_(own), weapons_(weapons), contacts_(contacts), interval_ns_(interval_ns) {}
+      : f_(f), own_(own), weapons_(weapons), contacts_(contacts), schedule_(interval_ns) {}
   void sample(int64_t t_ns) noexcept;
   void push(const Row& r) noexcept;
   void run();
@@ -73,8 +74,7 @@ class TracksWriter final : public kernel::Component {
   const kernel::OwnShip& own_;
   const kernel::weapons::WeaponsComponent* weapons_;
   const kernel::ContactList* contacts_;
-  int64_t interval_ns_;
-  int64_t next_ns_ = 0;
+  OutputSchedule schedule_;
   kernel::SpscRing<Row, 8192> ring_;
   std::thread thread_;
   std::atomic<bool> done_{false};

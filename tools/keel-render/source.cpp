@@ -39,6 +39,27 @@ bool number(const std::string& s, double& out) {
   return end != nullptr && *end == '\0' && std::isfinite(out);
 }
 
+// The index in `header` of each wanted column (the last of equal names); false and
+// "path:1: no column X (want a WHAT CSV)" when one is missing.
+template <size_t N>
+bool find_columns(const std::vector<std::string>& header, const char* const (&want)[N], size_t (&col)[N],
+                  const std::string& path, const char* what, std::string& error) {
+  for (size_t k = 0; k < N; ++k) {
+    bool found = false;
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == want[k]) {
+        col[k] = i;
+        found = true;
+      }
+    }
+    if (!found) {
+      error = path + ":1: no column " + want[k] + " (want a " + what + " CSV)";
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 Pose interpolate(const std::vector<TimedPose>& s, double t_s) {
@@ -74,22 +95,9 @@ std::optional<std::vector<TimedPose>> read_state_csv(const std::string& path, st
     error = path + ":1: empty file (want a keel batch --out CSV)";
     return std::nullopt;
   }
-  const auto header = split(line, ',');
   const char* const want[] = {"t_s", "north_m", "east_m", "depth_m", "roll_deg", "pitch_deg", "heading_deg"};
   size_t col[7] = {};
-  for (size_t k = 0; k < 7; ++k) {
-    bool found = false;
-    for (size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == want[k]) {
-        col[k] = i;
-        found = true;
-      }
-    }
-    if (!found) {
-      error = path + ":1: no column " + want[k] + " (want a keel batch --out CSV)";
-      return std::nullopt;
-    }
-  }
+  if (!find_columns(split(line, ','), want, col, path, "keel batch --out", error)) return std::nullopt;
   std::vector<TimedPose> out;
   size_t lineno = 1;
   while (std::getline(f, line)) {
@@ -130,23 +138,10 @@ std::optional<TrackSet> TrackSet::read(const std::string& path, std::string& err
     error = path + ":1: empty file (want a keel batch --tracks CSV)";
     return std::nullopt;
   }
-  const auto header = split(line, ',');
   const char* const want[] = {"t_s", "id", "kind", "north_m", "east_m", "depth_m", "heading_deg", "destroyed"};
   constexpr size_t kCols = sizeof want / sizeof want[0];
   size_t col[kCols] = {};
-  for (size_t k = 0; k < kCols; ++k) {
-    bool found = false;
-    for (size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == want[k]) {
-        col[k] = i;
-        found = true;
-      }
-    }
-    if (!found) {
-      error = path + ":1: no column " + want[k] + " (want a keel batch --tracks CSV)";
-      return std::nullopt;
-    }
-  }
+  if (!find_columns(split(line, ','), want, col, path, "keel batch --tracks", error)) return std::nullopt;
   TrackSet ts;
   std::map<std::string, size_t> index;
   size_t lineno = 1;
