@@ -2,11 +2,12 @@
 # (the .cc suffix keeps them out of the module and tool builds). They link against the
 # fuzz library: the whole of libkeel built by clang with coverage feedback, ASan and UBSan
 # with float-cast-overflow (SAN=fuzz, in build/fuzz; Debian's clang and libclang-rt-14-dev).
-#   make fuzz [FUZZ_SECONDS=60] [FUZZ_TARGETS="dis can_console"]
-#       each target FUZZ_SECONDS seconds (nice -n 10) on its seed corpus
+#   make fuzz [FUZZ_SECONDS=60] [FUZZ_TARGETS="dis can_console"] [FUZZ_JOBS=N] [FUZZ_NICE=10]
+#       each target FUZZ_SECONDS seconds of wall time (nice -n FUZZ_NICE), FUZZ_JOBS targets
+#       at once (default: the number of cores), on its seed corpus
 #       tests/fuzz/corpus/<target>/, growing a work corpus in build/fuzz/corpus/<target>/;
 #       a crash leaves its input in build/fuzz/artifacts/ and fails the run.
-#       tools/fuzz/run.sh prints execs/s, coverage and features per target.
+#       tools/fuzz/run.sh prints runs, execs/s, CPU seconds, coverage and features per target.
 #   make fuzz-build     the targets only (build/fuzz/bin/fuzz/<target>)
 #   make fuzz-dis       the DIS target alone (as before)
 # `make test` builds them and tests/fuzz/fuzz_smoke_test.sh replays every seed and

@@ -2,7 +2,7 @@
 """Writes the seed corpora of the libFuzzer targets (tools/fuzz/) into tests/fuzz/corpus/.
 
 Binary seeds are built here from the formats the targets document (can_console,
-dds_control, cannelloni); text seeds are the shipped files (vehicles, scenarios, crew.toml,
+dds_control, cannelloni, key_file); text seeds are the shipped files (vehicles, scenarios, crew.toml,
 the legacy .H files, the DIS vectors); the input_log seed is a short recorded batch run
 (needs build/bin/keel). Run from the repository root: /usr/bin/python3 tests/fuzz/make_corpus.py
 Regression inputs (crashes found and fixed) live beside the seeds as regress-*; this script
@@ -122,6 +122,31 @@ def text_seeds():
             copy("dis", os.path.join("tests", "net", "vectors", n))
 
 
+# key_file: crew key files (config/key_file.hpp). The keys here are fixed test patterns,
+# public and for fuzzing only: never a real station's key.
+def key_file():
+    def station(sid, key, name=None):
+        out = "\n[[station]]\nid = %d\n" % sid
+        if name is not None:
+            out += 'name = "%s"\n' % name
+        return out + 'key = "%s"\n' % key
+    head = '# Keel crew keys (fuzz seed)\nformat = "keel-crew-keys-1"\n'
+    k = ["%02x" % ((17 * s + 3 * i + 1) & 0xFF) for s in range(40) for i in range(16)]
+    keys = ["".join(k[16 * s:16 * s + 16]) for s in range(40)]
+    put("key_file", "one-station.toml", (head + station(1, keys[0], "helm-console")).encode())
+    put("key_file", "three-stations.toml", (head + station(1, keys[1], "helm-console") + station(2, keys[2], "ood-console") +
+                                            station(253, keys[3], "weapons-panel")).encode())
+    put("key_file", "no-name.toml", (head + station(9, keys[4])).encode())
+    put("key_file", "full.toml", (head + "".join(station(s + 1, keys[s], "station-%d" % (s + 1)) for s in range(32))).encode())
+    put("key_file", "refused-weak-and-duplicate.toml", (head + station(1, "00" * 16) + station(2, keys[5]) +
+                                                        station(2, keys[5]) + station(3, "0123")).encode())
+    put("key_file", "refused-empty.toml", head.encode())
+    put("key_file", "refused-format.toml", ('format = "keel-crew-keys-2"\n' + station(0, keys[6], "x") +
+                                            'extra = 1\n').encode())
+    put("key_file", "inline-and-escapes.toml", (head + '[[station]]\nid = 0x0c\nname = "a\\u00e9\\t"\nkey = \'%s\'\n'
+                                                % keys[7].upper()).encode())
+
+
 def input_log():
     keel = os.environ.get("KEEL_BIN", os.path.join(ROOT, "build", "bin")) + "/keel"
     if not os.access(keel, os.X_OK):
@@ -147,6 +172,7 @@ def dictionaries():
     for target, pattern in (("vehicle", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\b(unit|value|source)\b|\"([a-zA-Z/^0-9*_-]{1,12})\""),
                             ("scenario", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?"),
                             ("crew", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?"),
+                            ("key_file", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\"(keel-crew-keys-1)\""),
                             ("mission", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\"([a-zA-Z/^0-9*_-]{1,12})\""),
                             ("uuvmodel", r"\b([A-Za-z_]\w*)\b")):
         words = set()
@@ -178,6 +204,7 @@ if __name__ == "__main__":
     can_console()
     dds_control()
     cannelloni()
+    key_file()
     text_seeds()
     input_log()
     dictionaries()
