@@ -50,7 +50,8 @@ void check_keys(const std::vector<crew::StationKey>& keys) {
   for (size_t i = 0; i < keys.size(); ++i) {
     trap_unless(keys[i].id >= 1 && keys[i].id <= 253);
     trap_unless(!config::weak_key(keys[i].key));
-    for (size_t j = 0; j < i; ++j) trap_unless(keys[j].id != keys[i].id && keys[j].key != keys[i].key);
+    for (size_t j = 0; j < i; ++j)
+      trap_unless(keys[j].id != keys[i].id && keys[j].key != keys[i].key);
   }
 }
 
@@ -58,7 +59,8 @@ void check_keys(const std::vector<crew::StationKey>& keys) {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const char* tmp = std::getenv("TMPDIR");
-  std::string templ = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/keel-fuzz-keys.XXXXXX";
+  std::string templ =
+      std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/keel-fuzz-keys.XXXXXX";
   if (::mkdtemp(templ.data()) == nullptr) std::abort();
   g_dir = templ;
   g_path = g_dir + "/keys.toml";
@@ -96,7 +98,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string werr;
   if (!config::write_key_file(g_back, keys, werr)) {
     bool awkward_name = false;
-    for (const auto& k : keys) awkward_name |= k.name.find_first_of("\"\\\n\r") != std::string::npos;
+    for (const auto& k : keys)
+      awkward_name |= k.name.find_first_of("\"\\\n\r") != std::string::npos;
     trap_unless(awkward_name);
     return 0;
   }
@@ -105,7 +108,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   trap_unless(config::read_key_file(g_back, back, rerr));
   trap_unless(back.size() == keys.size());
   for (size_t i = 0; i < keys.size(); ++i) {
-    trap_unless(back[i].id == keys[i].id && back[i].name == keys[i].name && back[i].key == keys[i].key);
+    trap_unless(back[i].id == keys[i].id && back[i].name == keys[i].name &&
+                back[i].key == keys[i].key);
   }
   return 0;
 }
