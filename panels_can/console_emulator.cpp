@@ -333,6 +333,9 @@ void ConsoleEmulator::on_frame(const hal::CanFrame& f, int64_t now_ms) noexcept 
       v.alarm_autohelm = u8(s::alarm_autohelm) != 0;
       v.alarm_bench_mode = u8(s::alarm_bench_mode) != 0;
       v.alarm_no_keys = u8(s::alarm_no_keys) != 0;
+      v.alarm_log_write_failed = u8(s::alarm_log_write_failed) != 0;
+      v.alarm_dis_send_failed = u8(s::alarm_dis_send_failed) != 0;
+      v.alarm_deadline_missed = u8(s::alarm_deadline_missed) != 0;
       v.bus_state = u8(s::bus_state);
       v.remote_bus_state = u8(s::remote_bus_state);
       v.remote_bus_reason = u8(s::remote_bus_reason);

@@ -71,6 +71,7 @@ struct MasterView {
   std::array<uint8_t, 3> holder{kHolderNone, kHolderNone, kHolderNone};
   bool alarm_console_lost = false, alarm_inputs_refused = false, alarm_autohelm = false;
   bool alarm_bench_mode = false, alarm_no_keys = false;
+  bool alarm_log_write_failed = false, alarm_dis_send_failed = false, alarm_deadline_missed = false;
   uint8_t bus_state = 0;
   uint8_t remote_bus_state = 0, remote_bus_reason = 0;  // advisory: a bridge's report
   uint8_t lost_station = kHolderNone;

@@ -451,6 +451,9 @@ size_t CanMasterOut::encode_master(const crew::MasterState& ms, std::span<hal::C
     put(b, s::alarm_autohelm, autohelm ? 1 : 0);
     put(b, s::alarm_bench_mode, (ms.alarms & crew::kAlarmBenchMode) ? 1 : 0);
     put(b, s::alarm_no_keys, (ms.alarms & crew::kAlarmNoKeys) ? 1 : 0);
+    put(b, s::alarm_log_write_failed, (ms.alarms & crew::kAlarmLogWriteFailed) ? 1 : 0);
+    put(b, s::alarm_dis_send_failed, (ms.alarms & crew::kAlarmDisSendFailed) ? 1 : 0);
+    put(b, s::alarm_deadline_missed, (ms.alarms & crew::kAlarmDeadlineMissed) ? 1 : 0);
     put(b, s::bus_state, static_cast<double>(bus));
     put(b, s::remote_bus_state, static_cast<double>(in_.shown_remote_bus_state(ms.t_sample_ns)));
     put(b, s::remote_bus_reason, static_cast<double>(in_.remote_bus_reason()));

@@ -11,6 +11,7 @@
 #include "kernel/alloc_counter.hpp"
 #include "kernel/clock.hpp"
 #include "kernel/crew/arbiter.hpp"
+#include "kernel/io_alarms.hpp"
 #include "kernel/kernel.hpp"
 #include "panels_can/codec.hpp"
 #include "panels_can/console_frames.hpp"
@@ -396,4 +397,30 @@ TEST(CanConsoles, NoAllocationAfterFreezeWithFramesEveryTick) {
   UNSIGNED_LONGS_EQUAL(0, d.frees);
   CHECK(rig.count("crew.not_holder") > 1000);
   CHECK(rig.can->frames_accepted() > 10000);
+}
+
+// The I/O and deadline alarms of the master state reach the consoles on MsCrew (they were
+// shown on DDS and in the summary only): set while raised, cleared when they clear.
+TEST(CanConsoles, MsCrewCarriesTheIoAndDeadlineAlarms) {
+  Rig rig({1});
+  rig.start();
+  kernel::IoAlarms io;
+  kernel::TickStats stats;
+  rig.arb->watch_io_alarms(&io);
+  rig.arb->watch_deadline(&stats);
+  rig.run(10);
+  DOUBLES_EQUAL(0.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_log_write_failed), 0);
+  DOUBLES_EQUAL(0.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_dis_send_failed), 0);
+  DOUBLES_EQUAL(0.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_deadline_missed), 0);
+  io.bits.store(kernel::kIoAlarmLogWrite | kernel::kIoAlarmDisSend);
+  stats.overruns = 1;
+  rig.run(10);
+  DOUBLES_EQUAL(1.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_log_write_failed), 0);
+  DOUBLES_EQUAL(1.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_dis_send_failed), 0);
+  DOUBLES_EQUAL(1.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_deadline_missed), 0);
+  io.bits.store(kernel::kIoAlarmLogWrite);  // DIS sends work again; the log alarm is latched
+  rig.run(static_cast<uint64_t>(rig.cfg.alarm_hold_s * 50) + 10);  // the deadline alarm's hold expires
+  DOUBLES_EQUAL(1.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_log_write_failed), 0);
+  DOUBLES_EQUAL(0.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_dis_send_failed), 0);
+  DOUBLES_EQUAL(0.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::alarm_deadline_missed), 0);
 }

@@ -393,6 +393,9 @@ void draw(App& a, int64_t t) {
   if (m.alarm_autohelm) alarms += " AUTOHELM";
   if (m.alarm_bench_mode) alarms += " BENCH_MODE(unauthenticated)";
   if (m.alarm_no_keys) alarms += " NO_KEYS";
+  if (m.alarm_log_write_failed) alarms += " LOG_WRITE_FAILED";
+  if (m.alarm_dis_send_failed) alarms += " DIS_SEND_FAILED";
+  if (m.alarm_deadline_missed) alarms += " DEADLINE_MISSED";
   const char* bus[] = {"active", "warning", "passive", "BUS-OFF"};
   mvprintw(1, 0, "HELM: %s | OOD: %s | WEAPONS: %s | bus %s | refused %u | alarms:%s",
            holder_text(m.holder[0], a.emu->station()).c_str(), holder_text(m.holder[1], a.emu->station()).c_str(),
