@@ -58,7 +58,11 @@ double Sonar::detection_range_m(double source_level_db, double own_speed_mps) co
 bool Sonar::step(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, TrackerTable& trackers,
                  Rng& rng) noexcept {
   if (!s_.present || t_ns < next_bearing_ns_) return false;
-  next_bearing_ns_ = t_ns + interval_ns(s_.bearing_interval_s);
+  // Due times on the interval's own grid, as the waterfall's rows: t_ns + interval drifted
+  // late by up to a tick per bearing where the tick does not divide the interval (60 Hz:
+  // 0.984 bearings a second instead of 1); after a gap (a freeze) the grid restarts here.
+  const int64_t iv = interval_ns(s_.bearing_interval_s);
+  next_bearing_ns_ = next_bearing_ns_ + iv > t_ns ? next_bearing_ns_ + iv : t_ns + iv;
   uint64_t held = 0;
   const size_t n = contacts.contact_count();
   Contact c;

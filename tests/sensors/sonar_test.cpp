@@ -138,6 +138,31 @@ TEST(Sonar, WaterfallRowShowsTheContactAboveTheNoise) {
 // The row rate is the configured one at any tick rate: rows fall on the interval's grid (the
 // first tick at or after each multiple), not one interval after the tick of the last row
 // (which at 60 Hz, dt 16,666,667 ns, gave a row every 61 ticks: 0.984 rows a second).
+// Bearings on the interval's grid as the waterfall's rows: at 60 Hz the old schedule (this
+// tick + interval) took a bearing every 61 ticks, 0.984 a second, and drifted a tick late
+// per bearing.
+TEST(Sonar, BearingsKeepTheConfiguredRateAtAnyTickRate) {
+  SensorsConfig cfg = shipped_config();
+  for (const double interval_s : {1.0, 0.25}) {
+    cfg.sonar.bearing_interval_s = interval_s;
+    for (const int64_t dt_ns : {int64_t{16'666'667}, int64_t{20'000'000}, int64_t{100'000'000}, int64_t{1'000'000}}) {
+      Sonar sonar(cfg, 3);
+      TrackerTable trackers;
+      Rng rng(5);
+      FakeContacts contacts;
+      const OwnShip own = own_at(0, 0, 100.0, 0.0, 5.0);
+      const auto iv_ns = static_cast<int64_t>(interval_s * 1e9);
+      int64_t rounds = 0, worst_late_ns = 0;
+      for (int64_t t = dt_ns; t < 600'000'000'000 + dt_ns; t += dt_ns) {
+        if (!sonar.step(contacts, own, t, trackers, rng)) continue;
+        if (rounds++ > 0) worst_late_ns = std::max(worst_late_ns, t - (t / iv_ns) * iv_ns);
+      }
+      LONGS_EQUAL(static_cast<long>(600.0 / interval_s) + 1, static_cast<long>(rounds));
+      CHECK(worst_late_ns < dt_ns);
+    }
+  }
+}
+
 TEST(Sonar, WaterfallRowsKeepTheConfiguredRateAtAnyTickRate) {
   SensorsConfig cfg = shipped_config();
   for (const double interval_s : {1.0, 0.25}) {
