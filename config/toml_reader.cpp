@@ -97,6 +97,32 @@ std::optional<std::string> read_file(const std::string& path) {
 
 namespace {
 
+// toml++'s parse error quotes the text it stopped at, which may hold a newline or another
+// control character of the file: a diagnostic is one line naming its file (the key_file
+// fuzz target found "saw 'fals\n'" split over two lines), so those characters are escaped.
+std::string parser_says(std::string_view what) {
+  std::string out;
+  out.reserve(what.size());
+  for (const char c : what) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 const toml::table& tbl(const void* p) { return *static_cast<const toml::table*>(p); }
 
 uint32_t line_of_node(const toml::node& n) { return n.source().begin.line; }
@@ -261,7 +287,7 @@ std::unique_ptr<Document> Document::parse_text(std::string text, const std::stri
   if (!result) {
     const auto& err = result.error();
     diag.error(name, err.source().begin.line, "",
-               std::string("TOML syntax error: ") + std::string(err.description()));
+               "TOML syntax error: " + parser_says(err.description()));
     return nullptr;
   }
   std::unique_ptr<Document> doc(new Document());
@@ -690,7 +716,7 @@ std::optional<std::string> merge_toml(const std::string& base_text, const std::s
   auto base = toml::parse(base_text, base_name);
   if (!base) {
     diag.error(base_name, base.error().source().begin.line, "",
-               std::string("TOML syntax error: ") + std::string(base.error().description()));
+               "TOML syntax error: " + parser_says(base.error().description()));
     return std::nullopt;
   }
   if (override_text.empty()) return base_text;
@@ -701,7 +727,7 @@ std::optional<std::string> merge_toml(const std::string& base_text, const std::s
   auto over = toml::parse(override_text, std::string_view("command line"));
   if (!over) {
     diag.error("command line", over.error().source().begin.line, "",
-               std::string("bad override: ") + std::string(over.error().description()));
+               "bad override: " + parser_says(over.error().description()));
     return std::nullopt;
   }
   toml::table merged = std::move(base).table();
@@ -745,7 +771,7 @@ std::optional<std::string> FileBundle::parse(const std::string& blob, std::strin
   }
   auto r = toml::parse(blob, std::string_view("input log header"));
   if (!r) {
-    error = std::string("input log header: ") + std::string(r.error().description());
+    error = "input log header: " + parser_says(r.error().description());
     return std::nullopt;
   }
   const toml::table& t = r.table();

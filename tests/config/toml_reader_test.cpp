@@ -191,3 +191,22 @@ TEST(TomlReader, AMessageThatNamesItsPlaceIsNotPrefixedAgain) {
   STRCMP_EQUAL("k.toml:3: k.tomlish: not a location", d.lines()[3].c_str());
   STRCMP_EQUAL("k.toml:0: key: k.toml:8: with a key it is a plain message", d.lines()[4].c_str());
 }
+
+// Regression (tools/fuzz/key_file, issue 16): toml++'s error quotes the text it stopped at,
+// newline included ("saw 'fals\n'"), so a syntax error came out as two lines, the second
+// naming no file. Control characters of the file are escaped: one line, naming the file.
+TEST(TomlReader, ASyntaxErrorQuotingTheFileStaysOneLineNamingTheFile) {
+  for (const char* text : {"x = fals\n2e\n", "x = fals\r\n", "x = tru\x01\n", "format = \"a\"\nid = 0 x7c\n"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "q.toml", d) == nullptr, text);
+    CHECK_TEXT(d.lines().size() == 1 && d.lines()[0].rfind("q.toml:", 0) == 0, d.text().c_str());
+    CHECK_TEXT(d.text().find_first_of("\r\x01") == std::string::npos, d.text().c_str());
+    CHECK_TEXT(d.lines()[0].find('\n') == std::string::npos, d.text().c_str());
+    Diagnostics m;
+    CHECK_TEXT(!merge_toml(text, "base", "", m).has_value(), text);
+    CHECK_TEXT(m.lines().size() == 1 && m.lines()[0].find('\n') == std::string::npos, m.text().c_str());
+  }
+  Diagnostics d;
+  (void)Document::parse_text("x = fals\n2e\n", "q.toml", d);
+  CHECK_TEXT(d.lines()[0].find("saw 'fals\\n'") != std::string::npos, d.text().c_str());
+}

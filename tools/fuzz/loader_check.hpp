@@ -1,5 +1,6 @@
 // Shared invariant of the loader targets (tools/fuzz/): every problem a loader reports
-// names the file it read ("fuzz.toml:LINE: key: what"), never a bare message.
+// names the file it read ("fuzz.toml:LINE: key: what"), never a bare message, and is one
+// line (no newline of the file's text inside it: the key_file target's first find).
 #pragma once
 
 #include <cstddef>
@@ -16,6 +17,7 @@ inline void check_diagnostics(const config::Diagnostics& diag) {
   const std::string prefix = std::string(kFuzzFile) + ":";
   for (const std::string& line : diag.lines()) {
     if (line.compare(0, prefix.size(), prefix) != 0) __builtin_trap();
+    if (line.find_first_of("\n\r") != std::string::npos) __builtin_trap();
   }
 }
 
