@@ -415,6 +415,11 @@ std::string summary_json(Topology& topo) {
   j["mean_lateness_us"] = k.ticks() ? std::round(static_cast<double>(k.stats().lateness_total_ns) /
                                                  static_cast<double>(k.ticks()) / 10.0) / 100.0
                                     : 0.0;
+  // Percentiles beside cyclictest's (whole microseconds; 6 % bins above 32 us).
+  j["lateness_us"] = {{"p50", k.stats().lateness_quantile_us(0.50)},
+                      {"p99", k.stats().lateness_quantile_us(0.99)},
+                      {"p999", k.stats().lateness_quantile_us(0.999)},
+                      {"max", k.stats().max_lateness_ns / 1000}};
   j["max_tick_us"] = k.stats().max_tick_ns / 1000;
   j["max_tick_cpu_us"] = k.stats().max_tick_cpu_ns / 1000;
   j["allocs_after_freeze"] = k.allocs_after_freeze().allocs;

@@ -26,6 +26,27 @@ inline constexpr std::array<int64_t, 15> kLatenessBucketsUs{
     10, 20, 50, 100, 200, 500, 1'000, 2'000, 5'000, 10'000, 20'000, 50'000, 100'000, 200'000,
     500'000};
 
+// Lateness percentiles (the summary's lateness_us, beside cyclictest's histogram): a
+// log-linear histogram in microseconds, exact below 32 us, then 16 bins per octave (6 %
+// wide) up to 2^30 us. Fixed size: recording is a few instructions and no allocation.
+inline constexpr size_t kLatenessFineExact = 32;
+inline constexpr size_t kLatenessFineBins = kLatenessFineExact + 25 * 16 + 1;
+[[nodiscard]] constexpr size_t lateness_fine_bin(int64_t us) noexcept {
+  if (us < 0) return 0;
+  const auto u = static_cast<uint64_t>(us);
+  if (u < kLatenessFineExact) return static_cast<size_t>(u);
+  const int e = 63 - __builtin_clzll(u);  // >= 5
+  if (e >= 30) return kLatenessFineBins - 1;
+  return kLatenessFineExact + static_cast<size_t>(e - 5) * 16 + static_cast<size_t>((u >> (e - 4)) & 15U);
+}
+// The lowest lateness (us) a bin holds.
+[[nodiscard]] constexpr int64_t lateness_fine_floor_us(size_t b) noexcept {
+  if (b < kLatenessFineExact) return static_cast<int64_t>(b);
+  if (b >= kLatenessFineBins - 1) return int64_t{1} << 30;
+  const size_t e = (b - kLatenessFineExact) / 16 + 5, sub = (b - kLatenessFineExact) % 16;
+  return static_cast<int64_t>((uint64_t{16} + sub) << (e - 4));
+}
+
 struct TickStats {
   uint64_t ticks = 0;          // ticks executed
   uint64_t overruns = 0;       // ticks that ended after the next tick's deadline
@@ -47,6 +68,22 @@ struct TickStats {
   size_t max_inputs_per_tick = 0;  // largest batch drained in one tick: the intake bound
   std::array<uint64_t, kLatenessBucketsUs.size() + 1> lateness_hist{};
   std::array<PhaseTime, kPhaseCount> phase{};
+  std::array<uint32_t, kLatenessFineBins> lateness_fine{};
+
+  // The q-quantile (0..1) of the ticks' lateness in microseconds: the floor of the bin
+  // holding it (exact below 32 us, within 6 % above); 0 before the first tick.
+  [[nodiscard]] int64_t lateness_quantile_us(double q) const noexcept {
+    uint64_t n = 0;
+    for (const uint32_t c : lateness_fine) n += c;
+    if (n == 0) return 0;
+    const double want = q * static_cast<double>(n);
+    uint64_t acc = 0;
+    for (size_t b = 0; b < lateness_fine.size(); ++b) {
+      acc += lateness_fine[b];
+      if (acc > 0 && static_cast<double>(acc) >= want) return lateness_fine_floor_us(b);
+    }
+    return lateness_fine_floor_us(lateness_fine.size() - 1);
+  }
 
   void record_lateness(int64_t lateness_ns) noexcept {
     last_lateness_ns = lateness_ns;
@@ -56,6 +93,7 @@ struct TickStats {
     size_t b = 0;
     while (b < kLatenessBucketsUs.size() && us >= kLatenessBucketsUs[b]) ++b;
     ++lateness_hist[b];
+    ++lateness_fine[lateness_fine_bin(us)];
   }
   void record_phase(Phase p, int64_t ns) noexcept {
     auto& pt = phase[static_cast<size_t>(p)];

@@ -120,6 +120,26 @@ TEST(KernelLoop, ShortOverrunIsCaughtUpWithExactLateness) {
   LONGS_EQUAL(1'000 * kMs + 60 * kMs, r.spender.starts_[6]);
 }
 
+TEST(KernelLoop, LatenessQuantilesFromTheFineHistogram) {
+  // Exact below 32 us; above, the floor of a 1/16-octave bin (within 6 % of the value).
+  TickStats s;
+  CHECK_EQUAL(0, s.lateness_quantile_us(0.5));
+  for (int i = 0; i < 98; ++i) s.record_lateness(7'400);  // 7 us (truncated like cyclictest)
+  s.record_lateness(1'000'000);                            // 1 ms
+  s.record_lateness(15'000'000);                           // 15 ms
+  CHECK_EQUAL(7, s.lateness_quantile_us(0.50));
+  CHECK_EQUAL(7, s.lateness_quantile_us(0.98));
+  const int64_t p99 = s.lateness_quantile_us(0.99);
+  CHECK(p99 <= 1'000 && p99 > 940);
+  const int64_t top = s.lateness_quantile_us(1.0);
+  CHECK(top <= 15'000 && top > 14'000);
+  // Every bin's floor maps back to that bin, and floors increase.
+  for (size_t b = 1; b + 1 < kLatenessFineBins; ++b) {
+    CHECK_EQUAL(b, lateness_fine_bin(lateness_fine_floor_us(b)));
+    CHECK(lateness_fine_floor_us(b) > lateness_fine_floor_us(b - 1));
+  }
+}
+
 TEST(KernelLoop, LongStallSkipsSlotsAfterTheCatchUpLimit) {
   // Tick 3 costs 100 ms (ends at 130). With max_catchup_ticks = 3, ticks 4, 5, 6 run at
   // once (late 90, 80, 70 ms); each ends after its successor's deadline, so ticks 3..6

@@ -9,8 +9,9 @@ noise; Google Benchmark figures are medians of several repetitions; the live fig
 from keel run and cyclictest running side by side at the same rate, at the same time.
 
     results.py BIN_DIR OUT.json [--seconds S] [--readme README.md]
-KEEL_BENCH_SECONDS (default 30) is the length of each live run (the issue asks 60 s for
-the DDS lateness figure: KEEL_BENCH_SECONDS=60 make bench).
+KEEL_BENCH_SECONDS (default 30) is the length of each live run here; the DDS lateness
+figure (dds_lateness_ratio_vs_cyclictest, dds_emit_max_us) comes from
+tools/bench/dds_rt_bench.sh (60 s, KEEL_DDS_RT_SECONDS), which run_all.sh runs first.
 """
 import json, os, re, subprocess, sys, tempfile, time
 
@@ -257,6 +258,15 @@ def main():
     else:
         put("dds_latency_ratio_vs_ddsperf", None, "x", "ddsperf", None, None, "<= 1.5",
             note="dds_bench.sh gave no figures: " + p.stdout[-200:].replace("\n", " "))
+
+    # --- DDS on, 60 s: lateness beside cyclictest, emit with and without DDS (dds_rt_bench.sh,
+    # run before this by run_all.sh) -------------------------------------------------------
+    dpath = os.path.join(os.path.dirname(out_path), "dds_rt.json")
+    try:
+        results.update(json.load(open(dpath)))
+    except (OSError, ValueError) as e:
+        put("dds_lateness_ratio_vs_cyclictest", None, "x", "cyclictest p99 (same time)", None, None, "<= 1.5",
+            note=f"{dpath}: {e}")
 
     # --- keel-render frame time (tools/bench/render_bench.sh ran before this, same run) ------
     rpath = os.path.join(os.path.dirname(out_path), "render_fps.json")
