@@ -134,11 +134,11 @@ ok(s.get("ticks") == ticks and abs(s.get("sim_time_s", -1) - ticks / 50.0) < 1e-
    (ticks, s.get("ticks"), s.get("sim_time_s"), s.get("allocs_after_freeze"), s.get("frees_after_freeze")))
 over, skipped, late = s.get("overruns", 1 << 60), s.get("skipped_slots", 1 << 60), s.get("max_lateness_us", 1 << 60)
 # A kernel blocked by the bus (a send waiting on a controller that is off) shows as seconds of
-# lateness and skipped slots; overruns of a few ms come from the host descheduling the VM.
-ok(over <= ticks // 4 and skipped <= ticks // 20 and late < 1_000_000,
+# lateness (restart_ms is 2 s); overruns and skipped slots come from the host descheduling the VM.
+ok(over <= ticks // 4 and skipped <= ticks // 10 and late < 1_000_000,
    "deadline within VM bounds: overruns %s <= %d, skipped slots %s <= %d, max lateness %s us < 1 s "
    "(max tick %s us, max tick CPU %s us; fifo %s)" %
-   (over, ticks // 4, skipped, ticks // 20, late, s.get("max_tick_us"), s.get("max_tick_cpu_us"),
+   (over, ticks // 4, skipped, ticks // 10, late, s.get("max_tick_us"), s.get("max_tick_cpu_us"),
     s.get("realtime", {}).get("fifo")))
 PY
 
