@@ -2,7 +2,7 @@
 """Writes the seed corpora of the libFuzzer targets (tools/fuzz/) into tests/fuzz/corpus/.
 
 Binary seeds are built here from the formats the targets document (can_console,
-dds_control, cannelloni, key_file); text seeds are the shipped files (vehicles, scenarios, crew.toml, sonar.toml,
+dds_control, cannelloni, key_file); text seeds are the shipped files (keel.toml, demo.toml, vehicles, scenarios, crew.toml, sonar.toml,
 the legacy .H files, the DIS vectors); the input_log seed is a short recorded batch run
 (needs build/bin/keel). Run from the repository root: /usr/bin/python3 tests/fuzz/make_corpus.py
 Regression inputs (crashes found and fixed) live beside the seeds as regress-*; this script
@@ -105,6 +105,8 @@ def text_seeds():
                 copy(target, os.path.join(d, n))
     copy("crew", "config/crew.toml")
     copy("sensors", "config/sensors/sonar.toml")
+    for n in ("keel.toml", "demo.toml"):
+        copy("run_config", os.path.join("config", n))
     # mission: u8 kind (0 mission, 1 torpedo, 2 Harpoon, 3 Tomahawk), then the file
     for kind, d in ((0, "config/missions"), (1, "config/weapons/heavyweight-torpedo.toml"),
                     (2, "config/weapons/harpoon.toml"), (3, "config/weapons/tomahawk.toml")):
@@ -173,6 +175,7 @@ def dictionaries():
     for target, pattern in (("vehicle", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\b(unit|value|source)\b|\"([a-zA-Z/^0-9*_-]{1,12})\""),
                             ("scenario", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?"),
                             ("crew", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?"),
+                            ("run_config", r"^\s*#?\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\"([a-zA-Z/^0-9*._:-]{1,24})\""),
                             ("sensors", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\b(unit|value|source)\b|\"([a-zA-Z/^0-9*._-]{1,12})\""),
                             ("key_file", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\"(keel-crew-keys-1)\""),
                             ("mission", r"^\s*\[*([A-Za-z_][\w.]*)\]*\s*=?|\"([a-zA-Z/^0-9*_-]{1,12})\""),
