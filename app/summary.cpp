@@ -646,7 +646,8 @@ std::string summary_json(Topology& topo) {
                       {"dropped_share", p.dropped_share},
                       {"dropped_ring", p.dropped_ring},
                       {"pending", p.pending},
-                      {"max_latency_ms", static_cast<double>(p.max_latency_ns) * 1e-6}});
+                      {"max_latency_ms", static_cast<double>(p.max_latency_ns) * 1e-6},
+                      {"max_gap_ms", static_cast<double>(p.max_gap_ns) * 1e-6}});
     }
     d["control_by_publisher"] = pubs;
     d["remote_disposed"] = s.remote_disposed;

@@ -79,6 +79,8 @@ struct Bridge::Impl {
     std::atomic<uint32_t> in_ring{0};
     std::atomic<uint64_t> received{0}, delivered{0}, dropped_share{0}, dropped_ring{0};
     std::atomic<int64_t> max_latency_ns{0};  // written (source timestamp) to taken, same host
+    int64_t last_taken_ns = 0;                 // dds-sub only
+    std::atomic<int64_t> max_gap_ns{0};        // longest between two of its samples taken
   };
   std::array<PublisherSlot, kControlPublishers + 1> publishers{};
   std::atomic<uint64_t> control_dropped_share{0};
@@ -252,6 +254,10 @@ struct Bridge::Impl {
           if (latency > ps.max_latency_ns.load(std::memory_order_relaxed)) {
             ps.max_latency_ns.store(latency, std::memory_order_relaxed);
           }
+          if (ps.last_taken_ns != 0 && rec.rx_time_ns - ps.last_taken_ns > ps.max_gap_ns.load(std::memory_order_relaxed)) {
+            ps.max_gap_ns.store(rec.rx_time_ns - ps.last_taken_ns, std::memory_order_relaxed);
+          }
+          ps.last_taken_ns = rec.rx_time_ns;
           if (ps.in_ring.load(std::memory_order_acquire) >= kControlShare) {
             ps.dropped_share.fetch_add(1, std::memory_order_relaxed);
             control_dropped_share.fetch_add(1, std::memory_order_relaxed);
@@ -447,6 +453,7 @@ BridgeStats Bridge::stats() const noexcept {
     o.dropped_share = ps.dropped_share.load(std::memory_order_relaxed);
     o.dropped_ring = ps.dropped_ring.load(std::memory_order_relaxed);
     o.max_latency_ns = ps.max_latency_ns.load(std::memory_order_relaxed);
+    o.max_gap_ns = ps.max_gap_ns.load(std::memory_order_relaxed);
     o.pending = ps.in_ring.load(std::memory_order_relaxed);
   }
   s.remote_disposed = m.remote_disposed.load(std::memory_order_relaxed);

@@ -72,6 +72,7 @@ static_assert((kControlPublishers + 1) * kControlShare <= kControlRing,
 struct PublisherStats {
   uint64_t received = 0, delivered = 0, dropped_share = 0, dropped_ring = 0;
   int64_t max_latency_ns = 0;  // longest from the writer's source timestamp to dds-sub's take
+  int64_t max_gap_ns = 0;      // longest between two of its samples taken (a panel's heartbeats)
   uint64_t pending = 0;        // in the ring now (received, not yet delivered)
 };
 

@@ -13,6 +13,7 @@ plan 10
 T=$(dds_tmp)
 bound_s=60
 flood_s=${KEEL_FLOOD_SECONDS:-8}
+flood_rate=${KEEL_FLOOD_RATE:-45000}  # 0: as fast as the flooder goes
 
 "$KEEL_BIN/keel" keygen "$T/keys.toml" --station 2:net-panel --station 3:other >/dev/null
 dds_start "$KEEL_BIN/keel" run --crew-keys "$T/keys.toml" --no-realtime --quiet --duration 600 \
@@ -44,7 +45,7 @@ check "the real panel (station 2) holds the helm with rudder_deg = 10 before the
 rec=$!
 DDS_PIDS+=("$rec")
 "$KEEL_BIN/keel-panel" --key 000102030405060708090a0b0c0d0e0f --wait "$bound_s" --station 2 --role helmsman \
-  --set rudder_deg=-30 --flood 45000 --flood-for "$flood_s" >"$T/flood.json" 2>"$T/flood.err"
+  --set rudder_deg=-30 --flood "$flood_rate" --flood-for "$flood_s" >"$T/flood.json" 2>"$T/flood.err"
 frc=$?
 read -r written secs < <(/usr/bin/python3 -c 'import json,sys; d=json.loads(open(sys.argv[1]).read()); print(d["flood_written"], d["seconds"])' "$T/flood.json" 2>/dev/null)
 rate=$(/usr/bin/python3 -c "print(int(${written:-0} / max(${secs:-1}, 1e-9)))")
@@ -82,6 +83,7 @@ print("flood received %d delivered %d dropped_share %d dropped_ring %d pending %
 print("panel received %d delivered %d dropped %d pending %d" % (
     panel["received"], panel["delivered"], panel["dropped_share"] + panel["dropped_ring"], panel["pending"]))
 print("latency_ms panel %.1f flood %.1f" % (panel["max_latency_ms"], flood["max_latency_ms"]))
+print("gap_ms panel %.1f" % panel["max_gap_ms"])
 print("bad_mac %d" % rej.get("crew.bad_mac", 0))
 print("accounted %d" % int(d["control_received"] == d["control_delivered"] + d["control_dropped"]
                            + sum(p["pending"] for p in pubs)))
