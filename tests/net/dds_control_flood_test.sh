@@ -38,7 +38,9 @@ sys.exit(1)' "$2"
 panel=$!
 DDS_PIDS+=("$panel")
 until_sample master_state 's["holder"][0] == 2 and s["controls"][0] == 10.0' >/dev/null
-check "the real panel (station 2) holds the helm with rudder_deg = 10 before the flood" test $? -eq 0
+held=$?
+check "the real panel (station 2) holds the helm with rudder_deg = 10 before the flood" test $held -eq 0
+[[ $held -eq 0 ]] || tail -5 "$T/run.err" "$T/panel.err" | sed 's/^/# /'
 
 # Every master state during the flood (10 Hz), recorded until the flood has ended.
 "$KEEL_BIN/keel-listen" --topic master_state --timeout 600 >"$T/during.jsonl" 2>/dev/null &
