@@ -87,6 +87,7 @@ size_t format_candump_line(int64_t t_ns, std::string_view iface, const CanFrame&
   o.str(iface);
   o.put(' ');
   put_frame(o, f);
+  if (f.error() && f.bridged()) o.str(" bridged");  // from a remote bridge: advisory
   o.put('\n');
   return o.ok ? o.n : 0;
 }
@@ -241,9 +242,25 @@ std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::stri
   r.t_ns = sec * 1'000'000'000 + usec * 1000;
   r.iface = std::string(rest.substr(0, sp));
   std::string_view frame = rest.substr(sp + 1);
-  const size_t end = frame.find(' ');  // candump may append " T"/" R" (tx/rx marker)
-  if (end != std::string_view::npos) frame = frame.substr(0, end);
+  std::string_view extra;  // candump may append " T"/" R" (tx/rx marker); Keel " bridged"
+  const size_t end = frame.find(' ');
+  if (end != std::string_view::npos) {
+    extra = frame.substr(end + 1);
+    frame = frame.substr(0, end);
+  }
   if (!parse_cansend(frame, r.frame, error)) return std::nullopt;
+  while (!extra.empty()) {
+    const size_t e = extra.find(' ');
+    const std::string_view word = extra.substr(0, e);
+    if (word == "bridged") {
+      if (!r.frame.error()) {
+        error = "'bridged' marks an error frame from a remote bridge, not a data frame";
+        return std::nullopt;
+      }
+      r.frame.flags = static_cast<uint8_t>(r.frame.flags | kCanBridged);
+    }
+    extra = e == std::string_view::npos ? std::string_view{} : extra.substr(e + 1);
+  }
   return r;
 }
 

@@ -3,6 +3,10 @@
 //   (1700000000.020100) vcan0 12345678#R            extended id, remote request
 //   (1700000000.020200) vcan0 123##1DEADBEEF         CAN FD, flags nibble 1 (BRS), data
 //   (1700000000.020300) vcan0 20000040#0000000000000000   error frame (CAN_ERR_FLAG set)
+//   (1700000000.020400) can0 20000040#0000000000000000 bridged
+//                                    an error frame a remote bridge (a cannelloni peer)
+//                                    reported: kCanBridged, advisory (Keel's marker; other
+//                                    readers such as canplayer ignore a trailing word)
 // Identifiers: 3 hex digits for 11-bit, 8 for 29-bit (SocketCAN flag bits included, so an
 // error frame is 8 digits with 0x20000000 set). Data bytes are hex pairs, '.' separators
 // allowed on input.
@@ -29,7 +33,8 @@ inline constexpr int64_t kMaxCandumpSeconds = (INT64_MAX - 999'999'999) / 1'000'
 // "(sec.usec) iface frame\n" into `out`; returns the length (0 when `out` is too small).
 size_t format_candump_line(int64_t t_ns, std::string_view iface, const CanFrame& f,
                            std::span<char> out) noexcept;
-// Just the frame part, as cansend takes it ("100#6400FF00"). Returns the length.
+// Just the frame part, as cansend takes it ("100#6400FF00"; cansend has no bridged
+// marker, so kCanBridged is not written). Returns the length.
 size_t format_cansend(const CanFrame& f, std::span<char> out) noexcept;
 
 // Parses a frame in cansend syntax. false and `error` (what is wrong) otherwise.

@@ -166,6 +166,28 @@ TEST(Candump, ParsesWhatItFormatsAndWhatCanUtilsWrites) {
   CHECK_EQUAL(3, dotted->frame.len);
 }
 
+// A bus state a cannelloni peer reported (kCanBridged, issue 15 item 11) stays advisory
+// through --can-log and --can-replay: the log line says "bridged" and reads back flagged,
+// not as Keel's own bus going off.
+TEST(Candump, ABridgedErrorFrameIsLoggedAsBridgedAndReadsBackBridged) {
+  CanFrame off = error_frame(kCanErrBusOff);
+  off.flags = static_cast<uint8_t>(off.flags | kCanBridged);
+  char buf[kCandumpLineMax];
+  const size_t n = format_candump_line(0, "vcan0", off, buf);
+  STRCMP_EQUAL("(0.000000) vcan0 20000040#0000000000000000 bridged\n", std::string(buf, n).c_str());
+  std::string err;
+  auto r = parse_candump_line(std::string_view(buf, n), err);
+  CHECK_TRUE_TEXT(r.has_value(), err.c_str());
+  CHECK_TRUE(r->frame.error());
+  CHECK_TRUE(r->frame.bridged());
+  CHECK(same(off, r->frame));
+  auto local = parse_candump_line("(0.000000) vcan0 20000040#0000000000000000 R", err);
+  CHECK_TRUE_TEXT(local.has_value(), err.c_str());
+  CHECK_FALSE(local->frame.bridged());
+  CHECK_FALSE(parse_candump_line("(0.000000) vcan0 100#00 bridged", err).has_value());
+  STRCMP_CONTAINS("error frame", err.c_str());
+}
+
 TEST(Candump, ErrorsSayWhatIsWrong) {
   std::string err;
   CHECK_FALSE(parse_candump_line("1.0 vcan0 100#00", err).has_value());

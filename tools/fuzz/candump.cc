@@ -2,7 +2,7 @@
 // (hal/can/candump.cpp), one log per input, read line by line as read_candump_file does.
 // Invariants: a refused line says why; an accepted line holds a valid frame, and writing
 // it back (format_candump_line, format_cansend) reads back to the same frame, time and
-// interface; no sanitizer report.
+// interface (format_cansend without kCanBridged: cansend has no marker); no sanitizer report.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -42,7 +42,9 @@ void one_line(std::string_view line) {
   const size_t k = format_cansend(r->frame, buf);
   if (k == 0) __builtin_trap();
   CanFrame f;
-  if (!parse_cansend({buf.data(), k}, f, err) || !same(f, r->frame)) __builtin_trap();
+  CanFrame local = r->frame;  // cansend syntax has no bridged marker
+  local.flags = static_cast<uint8_t>(local.flags & ~kCanBridged);
+  if (!parse_cansend({buf.data(), k}, f, err) || !same(f, local)) __builtin_trap();
 }
 
 }  // namespace
