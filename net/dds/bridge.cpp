@@ -67,16 +67,26 @@ struct Bridge::Impl {
   kernel::LatestRing<KernelHealthMsg, 4> health_ring;
   // dds-sub -> kernel thread.
   kernel::SpscRing<ControlRecord, kControlRing> control_ring;
-  // Per-publisher share of control_ring (issue 15 item 6): a slot per DDS publication
-  // (writer GUID, as the sample info's publication handle), at most kControlShare of its
-  // samples in the ring at once; beyond that its samples are dropped and counted on its
-  // slot, so one flooding writer cannot push out another writer's samples. Slots are
-  // taken by dds-sub (handle, last_seen) and released by the kernel thread (in_ring).
-  // More publishers than slots share the last slot (counted as publishers_overflow).
+  // Per-publisher share (issue 15 item 6): a slot per DDS publication (writer GUID, as
+  // the sample info's publication handle), and at most kControlShare of its samples
+  // between Cyclone and the kernel at once: in the reader's history not yet taken, or in
+  // control_ring. Cyclone asks admit() before a sample enters the reader's history; a
+  // publisher at its share has the sample dropped there (for a reliable writer:
+  // acknowledged, not resent) and counted on its slot (dropped_share). So a flood never
+  // fills the history, dds-sub only ever takes what the kernel will get, and another
+  // writer's sample is stored the moment it arrives: never refused for want of room and
+  // left to a resend, which is what made a real panel's heartbeats up to a second late
+  // under a flood when one keep-all history served every writer.
+  // Slots are taken in admit() (a Cyclone thread, serialised by the reader's lock) and
+  // looked up by dds-sub. in_reader: raised by admit(), lowered by dds-sub (after it has
+  // raised in_ring, so the sum never dips); in_ring: lowered by the kernel thread. More
+  // publishers than slots share the last slot (counted as publishers_overflow).
   struct PublisherSlot {
-    uint64_t handle = 0;             // dds-sub only; 0: free
-    int64_t last_seen_ns = 0;        // dds-sub only
+    std::atomic<uint64_t> handle{0};  // written by admit() only; 0: free
+    int64_t last_seen_ns = 0;         // admit() only
+    std::atomic<uint32_t> in_reader{0};
     std::atomic<uint32_t> in_ring{0};
+    // received (offered to the reader) = delivered + dropped_share + dropped_ring + pending
     std::atomic<uint64_t> received{0}, delivered{0}, dropped_share{0}, dropped_ring{0};
     std::atomic<int64_t> max_latency_ns{0};  // written (source timestamp) to taken, same host
     int64_t last_taken_ns = 0;                 // dds-sub only
@@ -202,22 +212,25 @@ struct Bridge::Impl {
     drain_rings();
   }
 
-  // dds-sub: the slot of a publication handle. A new publisher takes a free slot, else
-  // the least recently seen slot with nothing in the ring and silent for kSlotIdle_ns
-  // (panels come and go over a long run), else it shares the overflow slot.
-  size_t publisher_slot(uint64_t handle, int64_t now_ns) noexcept {
+  // admit(): the slot of a publication handle. A new publisher takes a free slot, else
+  // the least recently seen slot with nothing in the history or the ring and silent for
+  // kSlotIdle_ns (panels come and go over a long run), else it shares the overflow slot.
+  size_t claim_slot(uint64_t handle, int64_t now_ns) noexcept {
     constexpr int64_t kSlotIdle_ns = 5'000'000'000;
     size_t reuse = kControlPublishers;
     for (size_t k = 0; k < kControlPublishers; ++k) {
       PublisherSlot& ps = publishers[k];
-      if (ps.handle == handle) {
+      const uint64_t h = ps.handle.load(std::memory_order_relaxed);
+      if (h == handle) {
         ps.last_seen_ns = now_ns;
         return k;
       }
-      const bool idle = ps.handle == 0 || (ps.in_ring.load(std::memory_order_acquire) == 0 &&
-                                           now_ns - ps.last_seen_ns > kSlotIdle_ns);
-      if (idle && (reuse == kControlPublishers || ps.handle == 0 ||
-                   (publishers[reuse].handle != 0 && ps.last_seen_ns < publishers[reuse].last_seen_ns))) {
+      const bool idle = h == 0 || (ps.in_reader.load(std::memory_order_acquire) == 0 &&
+                                   ps.in_ring.load(std::memory_order_acquire) == 0 &&
+                                   now_ns - ps.last_seen_ns > kSlotIdle_ns);
+      if (idle && (reuse == kControlPublishers || h == 0 ||
+                   (publishers[reuse].handle.load(std::memory_order_relaxed) != 0 &&
+                    ps.last_seen_ns < publishers[reuse].last_seen_ns))) {
         reuse = k;
       }
     }
@@ -226,9 +239,33 @@ struct Bridge::Impl {
       publishers_overflow.fetch_add(1, std::memory_order_relaxed);
       return kControlPublishers;
     }
-    publishers[reuse].handle = handle;
     publishers[reuse].last_seen_ns = now_ns;
+    publishers[reuse].handle.store(handle, std::memory_order_release);
     return reuse;
+  }
+
+  // dds-sub: the slot admit() gave a sample's publisher (still its own: a slot with
+  // samples in the history is never reused).
+  size_t slot_of(uint64_t handle) const noexcept {
+    for (size_t k = 0; k < kControlPublishers; ++k) {
+      if (publishers[k].handle.load(std::memory_order_acquire) == handle) return k;
+    }
+    return kControlPublishers;
+  }
+
+  static bool admit(const dds_sample_info_t* info, void* arg) noexcept {
+    Impl& m = *static_cast<Impl*>(arg);
+    PublisherSlot& ps = m.publishers[m.claim_slot(info->publication_handle, dds_time())];
+    m.control_received.fetch_add(1, std::memory_order_relaxed);
+    ps.received.fetch_add(1, std::memory_order_relaxed);
+    if (ps.in_reader.load(std::memory_order_acquire) + ps.in_ring.load(std::memory_order_acquire) >= kControlShare) {
+      ps.dropped_share.fetch_add(1, std::memory_order_relaxed);
+      m.control_dropped_share.fetch_add(1, std::memory_order_relaxed);
+      m.control_dropped.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    ps.in_reader.fetch_add(1, std::memory_order_acq_rel);
+    return true;
   }
 
   void sub_loop() noexcept {
@@ -243,13 +280,11 @@ struct Bridge::Impl {
         const dds_return_t n = dds_take(control_reader, ptrs.data(), infos.data(), kBatch, kBatch);
         if (n <= 0) break;
         for (int32_t i = 0; i < n; ++i) {
-          if (!infos[static_cast<size_t>(i)].valid_data) continue;
-          control_received.fetch_add(1, std::memory_order_relaxed);
+          if (!infos[static_cast<size_t>(i)].valid_data) continue;  // never admitted
           ControlRecord rec;
           rec.rx_time_ns = dds_time();
-          const size_t slot = publisher_slot(infos[static_cast<size_t>(i)].publication_handle, rec.rx_time_ns);
+          const size_t slot = slot_of(infos[static_cast<size_t>(i)].publication_handle);
           PublisherSlot& ps = publishers[slot];
-          ps.received.fetch_add(1, std::memory_order_relaxed);
           const int64_t latency = rec.rx_time_ns - infos[static_cast<size_t>(i)].source_timestamp;
           if (latency > ps.max_latency_ns.load(std::memory_order_relaxed)) {
             ps.max_latency_ns.store(latency, std::memory_order_relaxed);
@@ -258,20 +293,15 @@ struct Bridge::Impl {
             ps.max_gap_ns.store(rec.rx_time_ns - ps.last_taken_ns, std::memory_order_relaxed);
           }
           ps.last_taken_ns = rec.rx_time_ns;
-          if (ps.in_ring.load(std::memory_order_acquire) >= kControlShare) {
-            ps.dropped_share.fetch_add(1, std::memory_order_relaxed);
-            control_dropped_share.fetch_add(1, std::memory_order_relaxed);
-            control_dropped.fetch_add(1, std::memory_order_relaxed);
-            continue;
-          }
           rec.publisher = static_cast<uint8_t>(slot);
           rec.size = static_cast<uint16_t>(wire_of(samples[static_cast<size_t>(i)], rec.bytes));
-          ps.in_ring.fetch_add(1, std::memory_order_acq_rel);
-          if (!control_ring.push(rec)) {
+          ps.in_ring.fetch_add(1, std::memory_order_acq_rel);  // before in_reader goes down
+          if (!control_ring.push(rec)) {  // cannot happen: every share together fits
             ps.in_ring.fetch_sub(1, std::memory_order_acq_rel);
             ps.dropped_ring.fetch_add(1, std::memory_order_relaxed);
             control_dropped.fetch_add(1, std::memory_order_relaxed);
           }
+          ps.in_reader.fetch_sub(1, std::memory_order_acq_rel);
         }
       }
     }
@@ -302,12 +332,13 @@ std::unique_ptr<Bridge> Bridge::create(const DdsConfig& cfg, const Feeds& feeds,
     impl->writers[idx(Topic::kSonarWaterfall)] = impl->pp->writer(Topic::kSonarWaterfall, error);
     if (impl->writers[idx(Topic::kSonarWaterfall)] == 0) return nullptr;
   }
-  // Keep all, bounded (issue 15 item 6): with keep-last 16 the reader's one history was
-  // shared by every writer, so a flood overwrote a panel's heartbeats before dds-sub took
-  // them. Full, the reader acknowledges nothing more and each reliable writer resends its
-  // own samples: a flood only slows the flood.
-  impl->control_reader =
-      impl->pp->reader(Topic::kControlInput, error, -static_cast<int32_t>(kControlReaderSamples));
+  // Keep all, bounded, and each publisher at most kControlShare samples of it (admit):
+  // issue 15 item 6. With keep-last 16 the reader's one history was shared by every
+  // writer, so a flood overwrote a panel's heartbeats before dds-sub took them; with keep
+  // all alone a flood kept it full and a panel's samples waited for room and a resend.
+  Impl* const self = impl.get();
+  impl->control_reader = impl->pp->admitting_reader(
+      Topic::kControlInput, error, -static_cast<int32_t>(kControlReaderSamples), &Impl::admit, self);
   if (impl->control_reader == 0) return nullptr;
   const dds_entity_t pp = impl->pp->handle();
   impl->waitset = dds_create_waitset(pp);
@@ -454,7 +485,8 @@ BridgeStats Bridge::stats() const noexcept {
     o.dropped_ring = ps.dropped_ring.load(std::memory_order_relaxed);
     o.max_latency_ns = ps.max_latency_ns.load(std::memory_order_relaxed);
     o.max_gap_ns = ps.max_gap_ns.load(std::memory_order_relaxed);
-    o.pending = ps.in_ring.load(std::memory_order_relaxed);
+    o.in_reader = ps.in_reader.load(std::memory_order_relaxed);
+    o.pending = o.in_reader + ps.in_ring.load(std::memory_order_relaxed);
   }
   s.remote_disposed = m.remote_disposed.load(std::memory_order_relaxed);
   return s;

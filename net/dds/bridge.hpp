@@ -61,19 +61,27 @@ struct Feeds {
   net::dis::EntityId own_id{};
 };
 
-// ControlInput ring to the kernel, and each publisher's share of it (bridge.cpp).
+// ControlInput: the reader's history and the ring to the kernel, and each publisher's
+// (DDS writer's) share of both (bridge.cpp).
 inline constexpr size_t kControlRing = 1024;
 inline constexpr size_t kControlPublishers = 32;  // slots; one more is shared by the rest
-inline constexpr uint32_t kControlShare = 16;     // samples of one publisher in the ring at once
-inline constexpr size_t kControlReaderSamples = 256;  // the reader's keep-all history bound
+// Samples of one publisher admitted and not yet handed to the kernel (in the reader's
+// history or the ring), at once; beyond that its samples are dropped as they arrive.
+inline constexpr uint32_t kControlShare = 16;
+// The reader's keep-all bound: every slot at its share fits, so no admitted sample is
+// ever refused for room (a refused reliable sample waits for a resend).
+inline constexpr size_t kControlReaderSamples = (kControlPublishers + 1) * kControlShare;
 static_assert((kControlPublishers + 1) * kControlShare <= kControlRing,
               "every publisher at its share together still fits the ring");
 
 struct PublisherStats {
+  // received (offered to Keel's reader) = delivered + dropped_share (over its share, not
+  // admitted to the reader) + dropped_ring + pending.
   uint64_t received = 0, delivered = 0, dropped_share = 0, dropped_ring = 0;
   int64_t max_latency_ns = 0;  // longest from the writer's source timestamp to dds-sub's take
   int64_t max_gap_ns = 0;      // longest between two of its samples taken (a panel's heartbeats)
-  uint64_t pending = 0;        // in the ring now (received, not yet delivered)
+  uint64_t pending = 0;        // admitted, not yet delivered (in the reader or the ring)
+  uint64_t in_reader = 0;      // of pending: in the reader's history, not yet taken
 };
 
 struct BridgeStats {
@@ -81,8 +89,8 @@ struct BridgeStats {
   std::array<uint64_t, kTopicCount> written{};      // dds_write calls that succeeded
   std::array<uint64_t, kTopicCount> ring_dropped{}; // overwritten before dds-pub took them
   uint64_t write_errors = 0;
-  uint64_t control_received = 0;   // ControlInput samples taken
-  uint64_t control_dropped = 0;    // lost: ring full or sample out of bounds
+  uint64_t control_received = 0;   // ControlInput samples offered to Keel's reader
+  uint64_t control_dropped = 0;    // lost: a publisher over its share, or ring full
   uint64_t control_delivered = 0;  // handed to the kernel as kControlInput
   uint64_t control_dropped_share = 0;        // of control_dropped: a publisher over its share
   uint64_t control_publishers = 0;           // publishers (writers) seen

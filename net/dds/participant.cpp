@@ -149,19 +149,59 @@ dds_entity_t Participant::writer(Topic t, std::string& error) {
   return w;
 }
 
-dds_entity_t Participant::reader(Topic t, std::string& error, int32_t reader_depth) {
-  const dds_entity_t tp = topic(t, error);
-  if (tp == 0) return 0;
+namespace {
+
+dds_qos_t* reader_qos(Topic t, int32_t reader_depth) {
   dds_qos_t* q = make_qos(t, reader_depth > 0 ? reader_depth : 0);
   if (reader_depth < 0) {  // keep all, at most -reader_depth samples (then not acknowledged: resent)
     dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
     dds_qset_resource_limits(q, -reader_depth, DDS_LENGTH_UNLIMITED, -reader_depth);
   }
+  return q;
+}
+
+}  // namespace
+
+dds_entity_t Participant::reader(Topic t, std::string& error, int32_t reader_depth) {
+  const dds_entity_t tp = topic(t, error);
+  if (tp == 0) return 0;
+  dds_qos_t* q = reader_qos(t, reader_depth);
   const dds_entity_t r = dds_create_reader(pp_, tp, q, nullptr);
   dds_delete_qos(q);
   if (r < 0) {
     error = "dds: cannot create a reader for " + std::string(info(t).dds_name) + ": " +
             retcode_text(r);
+    return 0;
+  }
+  return r;
+}
+
+dds_entity_t Participant::admitting_reader(Topic t, std::string& error, int32_t reader_depth, AdmitFn admit,
+                                           void* arg) {
+  // Cyclone keeps the filter on the topic entity: one of its own, filter set before the
+  // reader exists (dds_set_topic_filter_extended's contract).
+  dds_qos_t* tq = make_qos(t);
+  const std::string name(info(t).dds_name);
+  const dds_entity_t tp = dds_create_topic(pp_, descriptor(t), name.c_str(), tq, nullptr);
+  dds_delete_qos(tq);
+  if (tp < 0) {
+    error = "dds: cannot create topic " + name + ": " + retcode_text(tp);
+    return 0;
+  }
+  dds_topic_filter f{};
+  f.mode = DDS_TOPIC_FILTER_SAMPLEINFO_ARG;
+  f.f.sampleinfo_arg = admit;
+  f.arg = arg;
+  const dds_return_t frc = dds_set_topic_filter_extended(tp, &f);
+  if (frc != DDS_RETCODE_OK) {
+    error = "dds: cannot set the admission filter on " + name + ": " + retcode_text(frc);
+    return 0;
+  }
+  dds_qos_t* q = reader_qos(t, reader_depth);
+  const dds_entity_t r = dds_create_reader(pp_, tp, q, nullptr);
+  dds_delete_qos(q);
+  if (r < 0) {
+    error = "dds: cannot create a reader for " + name + ": " + retcode_text(r);
     return 0;
   }
   return r;

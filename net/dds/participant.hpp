@@ -29,6 +29,13 @@ class Participant {
   // nothing more, so each reliable writer resends its own samples: no writer's samples
   // overwrite another's).
   dds_entity_t reader(Topic t, std::string& error, int32_t reader_depth = 0);
+  // As reader(), on a topic entity of its own carrying `admit` (Cyclone's sample-info
+  // filter): Cyclone calls admit(info, arg) for each data sample before it enters the
+  // reader's history (resource limits included), serialised by the reader's lock, in a
+  // Cyclone thread; false drops the sample (for a reliable writer: acknowledged, never
+  // resent). info carries the publication handle and the source timestamp.
+  using AdmitFn = bool (*)(const dds_sample_info_t* info, void* arg);
+  dds_entity_t admitting_reader(Topic t, std::string& error, int32_t reader_depth, AdmitFn admit, void* arg);
 
  private:
   Participant() = default;

@@ -6,7 +6,8 @@
 //   master_state     reliable, transient local, keep last 1    (late joiner complete at once)
 //   remote_entities  reliable, keep last 1 per instance, volatile (keyed; disposals arrive)
 //   control_input    reliable, keep last 16, volatile          (orders must not be lost;
-//                    Keel's reader keeps all, at most 256: dds-001)
+//                    Keel's reader keeps all, at most 528, each writer at most 16
+//                    samples admitted and not yet handed to the kernel: dds-001)
 //   health           reliable, transient local, keep last 1    (1 Hz; a monitor sees the last)
 //   sonar_waterfall  reliable, transient local, keep last 64 per instance (a display that
 //                    joins late gets the last 64 rows of its bearing-time history at once)

@@ -273,9 +273,10 @@ TEST(DdsBridge, ControlInputArrivesAsCrewWireBytes) {
 }
 
 // A panel that outruns the kernel (issue 15 item 6): each publisher (DDS writer) may have
-// kControlShare samples in the receive ring at once; beyond that its samples are dropped
-// and counted on its slot, and another publisher's samples still get in. Nothing taken
-// from DDS goes unaccounted: received = delivered + dropped, per publisher and in all.
+// kControlShare samples admitted and not yet handed to the kernel (here: in the receive
+// ring) at once; beyond that its samples are dropped and counted on its slot, and another
+// publisher's samples still get in. Nothing offered to Keel's reader goes unaccounted:
+// received = delivered + dropped, per publisher and in all.
 TEST(DdsBridge, APublisherBeyondItsShareIsDroppedAndCountedAndAnotherStillGetsIn) {
   Rig rig;
   std::string err;
@@ -303,7 +304,14 @@ TEST(DdsBridge, APublisherBeyondItsShareIsDroppedAndCountedAndAnotherStillGetsIn
       ++f.counter;
       to_msg(f, msg);
       CHECK(dds_write(w, &msg) == DDS_RETCODE_OK);
-      CHECK_TEXT(wait_until([&] { return rig.bridge->stats().control_received > before; }, std::chrono::seconds(10)),
+      CHECK_TEXT(wait_until(
+                     [&] {
+                       const BridgeStats s = rig.bridge->stats();
+                       uint64_t in_reader = 0;
+                       for (const PublisherStats& p : s.publisher) in_reader += p.in_reader;
+                       return s.control_received > before && in_reader == 0;
+                     },
+                     std::chrono::seconds(10)),
                  "the bridge's receive thread did not take a ControlInput within 10 s");
     }
   };
@@ -339,6 +347,90 @@ TEST(DdsBridge, APublisherBeyondItsShareIsDroppedAndCountedAndAnotherStillGetsIn
   batch->clear(1);
   rig.bridge->poll(1, 0, *batch);
   LONGS_EQUAL(3, batch->size());
+}
+
+// The reader's history is shared by every writer (issue 15 item 6): Cyclone asks the
+// bridge before storing a sample, and a writer with kControlShare samples admitted and
+// not yet handed to the kernel has the rest dropped there and counted (dropped_share),
+// so a flood cannot fill the history and another writer's samples are stored at once,
+// not refused and left to a resend. The bridge is not started (no dds-sub taking), so
+// what is admitted stays in the history: deterministic.
+TEST(DdsBridge, AWriterBeyondItsShareIsNotAdmittedToTheReaderAndAnotherStillGetsIn) {
+  DdsConfig cfg;
+  cfg.domain_id = test_domain();
+  std::string err;
+  std::unique_ptr<Bridge> bridge = Bridge::create(cfg, Feeds{}, 50, err);
+  CHECK_TEXT(bridge != nullptr, err.c_str());
+  auto pp = Participant::create(test_domain(), err);
+  const dds_entity_t flood = pp->writer(Topic::kControlInput, err);
+  const dds_entity_t panel = pp->writer(Topic::kControlInput, err);
+  CHECK_TEXT(flood > 0 && panel > 0, err.c_str());
+  const bool matched = wait_until(
+      [&] {
+        dds_publication_matched_status_t a{}, b{};
+        (void)dds_get_publication_matched_status(flood, &a);
+        (void)dds_get_publication_matched_status(panel, &b);
+        return a.current_count > 0 && b.current_count > 0;
+      },
+      std::chrono::seconds(10));
+  CHECK_TEXT(matched, "the bridge's reader did not match within 10 s");
+  ControlInputFields f;
+  f.payload_size = 1;
+  f.mac_size = 16;
+  ControlInputMsg msg;
+  auto write = [&](dds_entity_t w, uint64_t n) {
+    for (uint64_t i = 0; i < n; ++i) {
+      ++f.counter;
+      to_msg(f, msg);
+      CHECK(dds_write(w, &msg) == DDS_RETCODE_OK);
+    }
+  };
+  write(flood, 200);
+  // Same-process writers deliver as they write; wait for the reader all the same.
+  CHECK_TEXT(wait_until([&] { return bridge->stats().control_received == 200; }, std::chrono::seconds(10)),
+             "the flood's 200 samples did not reach the reader within 10 s");
+  write(panel, 10);
+  CHECK_TEXT(wait_until([&] { return bridge->stats().control_received == 210; }, std::chrono::seconds(10)),
+             "the panel's 10 samples did not reach the reader within 10 s");
+  const BridgeStats held = bridge->stats();
+  LONGS_EQUAL(200 - kControlShare, held.control_dropped_share);
+  LONGS_EQUAL(200 - kControlShare, held.control_dropped);
+  LONGS_EQUAL(2, held.control_publishers);
+  size_t flood_slots = 0, panel_slots = 0;
+  for (const PublisherStats& p : held.publisher) {
+    if (p.received == 200 && p.in_reader == kControlShare && p.dropped_share == 200 - kControlShare) ++flood_slots;
+    if (p.received == 10 && p.in_reader == 10 && p.dropped_share == 0) ++panel_slots;
+  }
+  LONGS_EQUAL(1, flood_slots);
+  LONGS_EQUAL(1, panel_slots);
+
+  bridge->freeze();  // dds-sub takes what was admitted: the flood's share and all the panel's
+  auto taken = [&] {
+    const BridgeStats s = bridge->stats();
+    uint64_t in_reader = 0;
+    for (const PublisherStats& p : s.publisher) in_reader += p.in_reader;
+    return in_reader == 0;
+  };
+  CHECK_TEXT(wait_until(taken, std::chrono::seconds(10)), "dds-sub did not take the admitted samples within 10 s");
+  auto batch = std::make_unique<kernel::InputBatch>();
+  batch->clear(0);
+  bridge->poll(0, 0, *batch);
+  LONGS_EQUAL(kControlShare + 10, batch->size());
+  const BridgeStats after = bridge->stats();
+  LONGS_EQUAL(kControlShare + 10, after.control_delivered);
+  for (const PublisherStats& p : after.publisher) {
+    LONGS_EQUAL(0, p.pending);
+    CHECK_EQUAL(p.received, p.delivered + p.dropped_share + p.dropped_ring);
+  }
+  // Handed to the kernel, the flood has its share again.
+  write(flood, 3);
+  CHECK_TEXT(wait_until([&] { return bridge->stats().control_received == 213 && taken(); }, std::chrono::seconds(10)),
+             "the flood's next samples were not taken once its share was free");
+  batch->clear(1);
+  bridge->poll(1, 0, *batch);
+  LONGS_EQUAL(3, batch->size());
+  LONGS_EQUAL(200 - kControlShare, bridge->stats().control_dropped_share);
+  bridge->stop();
 }
 
 TEST(DdsBridge, OutOfBoundsControlInputBecomesMalformedWire) {

@@ -2,18 +2,24 @@
 # Issue 15, item 6: a flood of forged ControlInput samples (tens of thousands a second,
 # signed with a wrong key, claiming the real panel's own station) must not starve the
 # real panel: it keeps the helm throughout (never the autohelm), the forged order is never
-# applied, and every forged sample Keel took is either refused by crew (crew.bad_mac) or
-# counted as dropped beyond its publisher's share of the receive ring.
-# Before the fix (keep-last 16 shared by every writer, one ring for all) the flood
+# applied, every forged sample that reached Keel is either refused by crew (crew.bad_mac)
+# or counted as dropped beyond its publisher's share, and the panel's heartbeats keep a
+# margin: no silence between two of them longer than half the 1 s heartbeat timeout, none
+# later than that from written to taken.
+# Before the first fix (keep-last 16 shared by every writer, one ring for all) the flood
 # overwrote the panel's heartbeats in the reader's history: the helm fell to the autohelm.
+# With keep-all alone the flood kept the history full and the panel's samples waited for
+# room and a resend: up to 1.2 s late, 0.73 s of silence (the margin checks fail there).
 # Waits on conditions (master state samples, the flood's end), never on sleeps.
+# KEEL_FLOOD_SECONDS (default 8), KEEL_FLOOD_RATE (default 0: as fast as the flooder goes).
 source "$(dirname "$0")/dds_lib.sh"
 dds_enter_netns "$@"
-plan 10
+plan 11
 T=$(dds_tmp)
 bound_s=60
 flood_s=${KEEL_FLOOD_SECONDS:-8}
-flood_rate=${KEEL_FLOOD_RATE:-45000}  # 0: as fast as the flooder goes
+flood_rate=${KEEL_FLOOD_RATE:-0}
+margin_ms=500  # half crew's heartbeat_timeout_s (1 s, config/crew.toml)
 
 "$KEEL_BIN/keel" keygen "$T/keys.toml" --station 2:net-panel --station 3:other >/dev/null
 dds_start "$KEEL_BIN/keel" run --crew-keys "$T/keys.toml" --no-realtime --quiet --duration 600 \
@@ -51,7 +57,7 @@ DDS_PIDS+=("$rec")
 frc=$?
 read -r written secs < <(/usr/bin/python3 -c 'import json,sys; d=json.loads(open(sys.argv[1]).read()); print(d["flood_written"], d["seconds"])' "$T/flood.json" 2>/dev/null)
 rate=$(/usr/bin/python3 -c "print(int(${written:-0} / max(${secs:-1}, 1e-9)))")
-check "a forged flood was published: ${written:-0} samples in ${secs:-?} s (${rate}/s, asked 45,000/s; rc $frc)" \
+check "a forged flood was published: ${written:-0} samples in ${secs:-?} s (${rate}/s, asked ${flood_rate}/s, 0 flat out; rc $frc)" \
   test "$frc" -eq 0 -a "$rate" -ge 5000
 after=$(until_sample master_state 'True')
 kill "$rec" 2>/dev/null
@@ -103,6 +109,9 @@ check "the real panel's samples all reached crew ($(v panel 3) received, $(v pan
   test "$(v publishers 2)" = 2 -a "$(v panel 7)" = 0 -a "$(v panel 3)" -eq $(($(v panel 5) + $(v panel 9))) -a "$(v panel 3)" -ge 3
 check "forged samples refused: crew.bad_mac $(v bad_mac 2) = the flood's $(v flood 5) delivered" \
   test "$(v bad_mac 2)" -ge 1 -a "$(v bad_mac 2)" = "$(v flood 5)"
-check "every forged sample taken is refused or counted dropped: $(v flood 3) = $(v flood 5) + $(v flood 7) beyond its share + $(v flood 9) ring + $(v flood 11) in the ring at the stop" \
+check "every forged sample offered to Keel's reader is refused or counted dropped: $(v flood 3) = $(v flood 5) + $(v flood 7) beyond its share + $(v flood 9) ring + $(v flood 11) pending at the stop" \
   test "$(v flood 3)" -eq $(($(v flood 5) + $(v flood 7) + $(v flood 9) + $(v flood 11))) -a "$(v accounted 2)" = 1
 check "allocs_after_freeze 0 under the flood" test "$(v allocs 2)" = 0
+check "the panel's heartbeats kept a margin: longest silence $(v gap_ms 3) ms, latest $(v latency_ms 3) ms written to taken (each <= ${margin_ms} ms)" \
+  /usr/bin/python3 -c 'import sys; sys.exit(not (0 < float(sys.argv[1]) <= float(sys.argv[3]) and 0 < float(sys.argv[2]) <= float(sys.argv[3])))' \
+  "$(v gap_ms 3)" "$(v latency_ms 3)" "$margin_ms"
