@@ -27,6 +27,33 @@ std::vector<std::string_view> split_lines(std::string_view s) {
   return out;
 }
 
+// A diagnostic is one line naming its place, but the text it quotes comes from the file:
+// a string value holding "\n" (format = "a\nb"), or toml++'s parse error quoting what it
+// stopped at ("saw 'fals\n'"), split it over lines naming nothing (both found by the
+// key_file fuzz target). Control characters are escaped wherever a message is built.
+std::string one_line(std::string_view what) {
+  std::string out;
+  out.reserve(what.size());
+  for (const char c : what) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void Diagnostics::append(const Diagnostics& other) {
@@ -43,7 +70,7 @@ void Diagnostics::error(std::string_view file, uint32_t line, std::string_view k
   if (key.empty() && !file.empty() && what.size() > file.size() && what.substr(0, file.size()) == file &&
       what[file.size()] == ':') {
     std::string_view rest = what;
-    for (const auto line_text : split_lines(rest)) lines_.emplace_back(line_text);
+    for (const auto line_text : split_lines(rest)) lines_.push_back(one_line(line_text));
     return;
   }
   std::string s(file);
@@ -51,10 +78,10 @@ void Diagnostics::error(std::string_view file, uint32_t line, std::string_view k
   s += std::to_string(line);
   s += ": ";
   if (!key.empty()) {
-    s += key;
+    s += one_line(key);
     s += ": ";
   }
-  s += what;
+  s += one_line(what);
   lines_.push_back(std::move(s));
 }
 
@@ -65,11 +92,11 @@ void Diagnostics::warning(std::string_view file, uint32_t line, std::string_view
   s += std::to_string(line);
   s += ": ";
   if (!key.empty()) {
-    s += key;
+    s += one_line(key);
     s += ": ";
   }
   s += "warning: ";
-  s += what;
+  s += one_line(what);
   warnings_.push_back(std::move(s));
 }
 
@@ -96,32 +123,6 @@ std::optional<std::string> read_file(const std::string& path) {
 }
 
 namespace {
-
-// toml++'s parse error quotes the text it stopped at, which may hold a newline or another
-// control character of the file: a diagnostic is one line naming its file (the key_file
-// fuzz target found "saw 'fals\n'" split over two lines), so those characters are escaped.
-std::string parser_says(std::string_view what) {
-  std::string out;
-  out.reserve(what.size());
-  for (const char c : what) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (u < 0x20 || u == 0x7f) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 0xf];
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
 
 const toml::table& tbl(const void* p) { return *static_cast<const toml::table*>(p); }
 
@@ -287,7 +288,7 @@ std::unique_ptr<Document> Document::parse_text(std::string text, const std::stri
   if (!result) {
     const auto& err = result.error();
     diag.error(name, err.source().begin.line, "",
-               "TOML syntax error: " + parser_says(err.description()));
+               "TOML syntax error: " + std::string(err.description()));
     return nullptr;
   }
   std::unique_ptr<Document> doc(new Document());
@@ -716,7 +717,7 @@ std::optional<std::string> merge_toml(const std::string& base_text, const std::s
   auto base = toml::parse(base_text, base_name);
   if (!base) {
     diag.error(base_name, base.error().source().begin.line, "",
-               "TOML syntax error: " + parser_says(base.error().description()));
+               "TOML syntax error: " + std::string(base.error().description()));
     return std::nullopt;
   }
   if (override_text.empty()) return base_text;
@@ -727,7 +728,7 @@ std::optional<std::string> merge_toml(const std::string& base_text, const std::s
   auto over = toml::parse(override_text, std::string_view("command line"));
   if (!over) {
     diag.error("command line", over.error().source().begin.line, "",
-               "bad override: " + parser_says(over.error().description()));
+               "bad override: " + std::string(over.error().description()));
     return std::nullopt;
   }
   toml::table merged = std::move(base).table();
@@ -771,7 +772,7 @@ std::optional<std::string> FileBundle::parse(const std::string& blob, std::strin
   }
   auto r = toml::parse(blob, std::string_view("input log header"));
   if (!r) {
-    error = "input log header: " + parser_says(r.error().description());
+    error = "input log header: " + one_line(r.error().description());
     return std::nullopt;
   }
   const toml::table& t = r.table();

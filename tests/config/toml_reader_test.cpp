@@ -210,3 +210,17 @@ TEST(TomlReader, ASyntaxErrorQuotingTheFileStaysOneLineNamingTheFile) {
   (void)Document::parse_text("x = fals\n2e\n", "q.toml", d);
   CHECK_TEXT(d.lines()[0].find("saw 'fals\\n'") != std::string::npos, d.text().c_str());
 }
+
+// Regression (tools/fuzz/key_file, issue 16): a message quoting a value of the file
+// (format = "a\nb" is not one of ...) came out over two lines; the second named no file.
+TEST(TomlReader, AMessageQuotingAValueStaysOneLine) {
+  auto doc = Document::parse_text("format = \"keel\\nx\\u0007\"\n", "v.toml", diag);
+  CHECK_TEXT(doc != nullptr, diag.text().c_str());
+  Table t = doc->root();
+  (void)t.choice("format", {"keel-crew-keys-1"});
+  LONGS_EQUAL(1, diag.lines().size());
+  STRCMP_EQUAL("v.toml:1: format: \"keel\\nx\\x07\" is not one of: keel-crew-keys-1", diag.lines()[0].c_str());
+  diag.warning("v.toml", 2, "k\ney", "a\rb");
+  LONGS_EQUAL(1, diag.warnings().size());
+  STRCMP_EQUAL("v.toml:2: k\\ney: warning: a\\rb", diag.warnings()[0].c_str());
+}
