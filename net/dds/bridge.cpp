@@ -119,6 +119,8 @@ struct Bridge::Impl {
   bool started = false;
 
   ~Impl() {
+    // The participant first: its reader's admit() (a Cyclone thread) uses the slots below.
+    pp.reset();
     if (wake_fd >= 0) ::close(wake_fd);
   }
 
