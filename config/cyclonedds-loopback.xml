@@ -19,5 +19,17 @@
         <Peer Address="127.0.0.1" />
       </Peers>
     </Discovery>
+    <!-- Loss repair (issue 15 item 6, docs/decisions/dds-001-qos-and-loopback.md): when a
+         ControlInput flood saturates Keel's receive thread the socket drops datagrams, and
+         a reliable panel's lost sample holds back its later ones until resent. Prompt NACKs
+         and writer heartbeats repair it in tens of milliseconds, not Cyclone's default
+         hundreds (three flooders, two CPU hogs: a panel's longest silence 272-352 ms with
+         these, 614-792 ms without). No larger socket buffer: a deeper queue behind a
+         saturated receive thread is latency (420 ms with these and 8 MB). -->
+    <Internal>
+      <NackDelay>5ms</NackDelay>
+      <AutoReschedNackDelay>50ms</AutoReschedNackDelay>
+      <HeartbeatInterval min="5ms" minsched="10ms" max="100ms">20ms</HeartbeatInterval>
+    </Internal>
   </Domain>
 </CycloneDDS>
