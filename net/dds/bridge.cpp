@@ -1,8 +1,10 @@
 #include "net/dds/bridge.hpp"
 
-#include <poll.h>
-#include <sys/eventfd.h>
+#include <linux/futex.h>
+#include <sys/syscall.h>
 #include <unistd.h>
+
+#include <ctime>
 
 #include <atomic>
 #include <cmath>
@@ -28,6 +30,16 @@ struct ControlRecord {
 
 constexpr size_t idx(Topic t) noexcept { return static_cast<size_t>(t); }
 
+// The kernel thread -> dds-pub wake: a futex on a sequence word, woken only when dds-pub
+// has said it is (about to be) asleep. Both sides use seq_cst so that of "kernel bumps the
+// word, then reads waiting" and "dds-pub sets waiting, then re-reads the word" at least one
+// sees the other: no wake is lost, and none is a system call while dds-pub is still busy.
+// FUTEX_WAIT itself re-checks the word, so a bump between the re-read and the wait returns.
+long futex(std::atomic<uint32_t>& word, int op, uint32_t val, const timespec* timeout) noexcept {
+  static_assert(sizeof(std::atomic<uint32_t>) == sizeof(uint32_t));
+  return ::syscall(SYS_futex, reinterpret_cast<uint32_t*>(&word), op, val, timeout, nullptr, 0);
+}
+
 uint64_t period_ticks(double hz, double rate_hz) noexcept {
   if (hz <= 0.0) return 0;
   const double p = std::floor(rate_hz / hz);
@@ -50,7 +62,9 @@ struct Bridge::Impl {
   dds_entity_t control_reader = 0;
   dds_entity_t waitset = 0;
   dds_entity_t guard = 0;
-  int wake_fd = -1;
+  alignas(64) std::atomic<uint32_t> wake_seq{0};   // futex word: bumped by each emit
+  alignas(64) std::atomic<uint32_t> pub_waiting{0};  // dds-pub is (about to be) in FUTEX_WAIT
+  std::atomic<uint64_t> wake_calls{0};              // FUTEX_WAKE system calls made by emit
 
   // Kernel thread -> dds-pub.
   kernel::LatestRing<VehicleStateMsg, 8> vehicle_ring;
@@ -105,10 +119,6 @@ struct Bridge::Impl {
   std::thread pub_thread;
   std::thread sub_thread;
   bool started = false;
-
-  ~Impl() {
-    if (wake_fd >= 0) ::close(wake_fd);
-  }
 
   [[nodiscard]] uint64_t ring_dropped_total() const noexcept {
     return vehicle_ring.dropped() + (feeds.master ? feeds.master->dropped() : 0) +
@@ -190,14 +200,26 @@ struct Bridge::Impl {
   }
 
   void pub_loop() noexcept {
+    const timespec timeout{0, 200'000'000};  // re-checks stop
     while (!stop.load(std::memory_order_acquire)) {
-      pollfd p{wake_fd, POLLIN, 0};
-      (void)::poll(&p, 1, 200);
-      uint64_t v = 0;
-      [[maybe_unused]] const ssize_t n = ::read(wake_fd, &v, sizeof v);
+      const uint32_t seen = wake_seq.load(std::memory_order_seq_cst);
       drain_rings();
+      pub_waiting.store(1, std::memory_order_seq_cst);
+      if (wake_seq.load(std::memory_order_seq_cst) == seen && !stop.load(std::memory_order_acquire)) {
+        (void)futex(wake_seq, FUTEX_WAIT_PRIVATE, seen, &timeout);  // EAGAIN: bumped meanwhile
+      }
+      pub_waiting.store(0, std::memory_order_relaxed);
     }
     drain_rings();
+  }
+
+  // Kernel thread, end of emit: a system call only when dds-pub waits.
+  void wake_pub() noexcept {
+    wake_seq.fetch_add(1, std::memory_order_seq_cst);
+    if (pub_waiting.load(std::memory_order_seq_cst) != 0) {
+      wake_calls.fetch_add(1, std::memory_order_relaxed);
+      (void)futex(wake_seq, FUTEX_WAKE_PRIVATE, 1, nullptr);
+    }
   }
 
   // dds-sub: the slot of a publication handle. A new publisher takes a free slot, else
@@ -313,11 +335,6 @@ std::unique_ptr<Bridge> Bridge::create(const DdsConfig& cfg, const Feeds& feeds,
     error = "dds: cannot set up the waitset for rt/keel/control_input";
     return nullptr;
   }
-  impl->wake_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
-  if (impl->wake_fd < 0) {
-    error = std::string("dds: eventfd: ") + std::strerror(errno);
-    return nullptr;
-  }
   return std::unique_ptr<Bridge>(new Bridge(std::move(impl)));
 }
 
@@ -338,8 +355,8 @@ void Bridge::stop() {
   if (!impl_ || !impl_->started) return;
   impl_->started = false;
   impl_->stop.store(true, std::memory_order_release);
-  const uint64_t one = 1;
-  [[maybe_unused]] const ssize_t n = ::write(impl_->wake_fd, &one, sizeof one);
+  impl_->wake_seq.fetch_add(1, std::memory_order_seq_cst);
+  (void)futex(impl_->wake_seq, FUTEX_WAKE_PRIVATE, 1, nullptr);
   (void)dds_set_guardcondition(impl_->guard, true);
   impl_->pub_thread.join();
   impl_->sub_thread.join();
@@ -396,8 +413,7 @@ void Bridge::emit(const kernel::TickContext& ctx) noexcept {
     m.health_ring.push(m.health_scratch);
     ++m.handed_off[idx(Topic::kHealth)];
   }
-  const uint64_t one = 1;
-  [[maybe_unused]] const ssize_t n = ::write(m.wake_fd, &one, sizeof one);  // EFD_NONBLOCK
+  m.wake_pub();
 }
 
 void Bridge::poll(uint64_t /*tick*/, int64_t /*sim_time_ns*/, kernel::InputBatch& batch) noexcept {
@@ -433,6 +449,7 @@ BridgeStats Bridge::stats() const noexcept {
     s.ring_dropped[idx(Topic::kSonarWaterfall)] = m.feeds.waterfall->dropped();
   }
   s.write_errors = m.write_errors.load(std::memory_order_relaxed);
+  s.pub_wakes = m.wake_calls.load(std::memory_order_relaxed);
   s.control_received = m.control_received.load(std::memory_order_relaxed);
   s.control_dropped = m.control_dropped.load(std::memory_order_relaxed);
   s.control_delivered = m.control_delivered.load(std::memory_order_relaxed);

@@ -4,13 +4,15 @@
 // Contract
 //  - Configure (create): participant, topics, writers and the ControlInput reader (may
 //    allocate, may fail: the error names the topic and Cyclone's return code).
-//  - freeze(): starts two I/O threads. "dds-pub" waits on an eventfd, pops the hand-off
+//  - freeze(): starts two I/O threads. "dds-pub" waits on a futex, pops the hand-off
 //    rings and calls dds_write / dds_dispose (Cyclone allocates there, which is why
 //    it is not the kernel thread). "dds-sub" waits on a waitset for ControlInput samples,
 //    encodes each as raw bytes (net/dds/control_wire.hpp) into an SPSC ring.
 //  - emit (kernel thread, every tick, last component): copies the feeds into fixed-size
 //    samples and pushes them into kernel::LatestRing rings (a full ring overwrites the
-//    oldest sample and counts it), then one non-blocking eventfd write wakes dds-pub.
+//    oldest sample and counts it), then wakes dds-pub: a FUTEX_WAKE only when dds-pub
+//    waits (no system call while it is still publishing). Remote entities are copied as
+//    they are stored (their orientation is dead-reckoned by dds-pub, not here).
 //    VehicleState every tick; KernelHealth
 //    at health_hz; remote entities round-robin, remote_entities_per_tick per tick.
 //    No allocation, no lock, no Cyclone call. The master state arrives in its own ring
@@ -80,6 +82,7 @@ struct BridgeStats {
   std::array<uint64_t, kTopicCount> written{};      // dds_write calls that succeeded
   std::array<uint64_t, kTopicCount> ring_dropped{}; // overwritten before dds-pub took them
   uint64_t write_errors = 0;
+  uint64_t pub_wakes = 0;          // emits that woke dds-pub (a system call); the rest found it awake
   uint64_t control_received = 0;   // ControlInput samples taken
   uint64_t control_dropped = 0;    // lost: ring full or sample out of bounds
   uint64_t control_delivered = 0;  // handed to the kernel as kControlInput

@@ -220,7 +220,6 @@ void fill_sensor_readout(const kernel::sensors::SensorReadout& a, keel_msgs_msg_
 void copy_remote(const net::dis::EntityTable& table, size_t ei, int64_t t_sample_ns, RemoteRecord& r) noexcept {
   const net::dis::RemoteEntity& e = table[ei];
   const net::dis::Vec3 pos_ecef = table.pos_ecef(ei), pos_ned = table.pos_ned(ei);
-  const net::dis::Mat3 rot = table.r_ecef_from_body(ei);
   r.end_of_pass = false;
   r.t_sample_ns = t_sample_ns;
   r.site = e.id.site;
@@ -249,8 +248,12 @@ void copy_remote(const net::dis::EntityTable& table, size_t ei, int64_t t_sample
     r.v0[k] = e.dr.v0_mps(i);
     r.a0[k] = e.dr.a0_mps2(i);
     r.w[k] = e.dr.w_body_rps(i);
-    for (Eigen::Index j = 0; j < 3; ++j) r.r_ecef_from_body[k * 3 + static_cast<size_t>(j)] = rot(i, j);
   }
+  std::memcpy(r.r0.data(), e.dr.r0_ecef_from_body.data(), sizeof r.r0);
+  std::memcpy(r.r0_w.data(), e.dr_cache.r0_w.data(), sizeof r.r0_w);
+  std::memcpy(r.r0_w2.data(), e.dr_cache.r0_w2.data(), sizeof r.r0_w2);
+  r.w_norm = e.dr_cache.w_norm;
+  r.dr_elapsed_s = table.dr_elapsed_s(ei);
 }
 
 void fill_remote_entity(const RemoteRecord& r, RemoteEntityMsg& o) noexcept {
@@ -275,7 +278,9 @@ void fill_remote_entity(const RemoteRecord& r, RemoteEntityMsg& o) noexcept {
   o.appearance = r.appearance;
   o.capabilities = r.capabilities;
   o.dr_algorithm = r.dr_algorithm;
-  dynamics::Mat3 rot;
+  const auto m3 = [](const std::array<double, 9>& a) { return dynamics::Mat3(Eigen::Map<const dynamics::Mat3>(a.data())); };
+  const dynamics::Mat3 rot =
+      net::dis::dead_reckon_orientation(r.dr_algorithm, m3(r.r0), m3(r.r0_w), m3(r.r0_w2), r.w_norm, r.dr_elapsed_s);
   dynamics::Vec3 ecef;
   for (size_t i = 0; i < 3; ++i) {
     o.pos_ecef_m[i] = r.pos_ecef_m[i];
@@ -284,9 +289,6 @@ void fill_remote_entity(const RemoteRecord& r, RemoteEntityMsg& o) noexcept {
     o.dr_accel_mps2[i] = r.a0[i];
     o.dr_rate_body_rps[i] = r.w[i];
     ecef(static_cast<Eigen::Index>(i)) = r.pos_ecef_m[i];
-    for (size_t j = 0; j < 3; ++j) {
-      rot(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = r.r_ecef_from_body[i * 3 + j];
-    }
   }
   const dynamics::Geodetic g = dynamics::ecef_to_geodetic(ecef);
   o.lat_deg = g.lat_rad * kDeg;

@@ -22,6 +22,9 @@ void fill_sensor_readout(const kernel::sensors::SensorReadout& s, keel_msgs_msg_
 
 // Kernel thread -> dds-pub: a plain copy of one remote entity table entry (the table's
 // Eigen members are not trivially copyable), or the marker that ends a round-robin pass.
+// The orientation travels as the terms it is dead-reckoned from (dds-pub reckons it with
+// net::dis::dead_reckon_orientation, bit for bit EntityTable::r_ecef_from_body): the
+// kernel thread only copies.
 struct RemoteRecord {
   bool end_of_pass = false;
   uint64_t pass = 0;
@@ -36,11 +39,13 @@ struct RemoteRecord {
   std::array<uint8_t, 11> marking{};
   uint32_t appearance = 0, capabilities = 0;
   std::array<double, 3> pos_ecef_m{}, pos_ned_m{}, v0{}, a0{}, w{};
-  std::array<double, 9> r_ecef_from_body{};  // row-major
+  std::array<double, 9> r0{}, r0_w{}, r0_w2{};  // column-major (Eigen's storage order)
+  double w_norm = 0, dr_elapsed_s = 0;
 };
-// Kernel thread: copies (no conversions).
+// Kernel thread: copies (no conversions, no dead reckoning).
 void copy_remote(const net::dis::EntityTable& table, size_t i, int64_t t_sample_ns, RemoteRecord& out) noexcept;
-// dds-pub: the sample, with geodetic position and Euler angles (ECEF and NED) derived.
+// dds-pub: the sample, with the orientation dead-reckoned and geodetic position and Euler
+// angles (ECEF and NED) derived.
 void fill_remote_entity(const RemoteRecord& r, RemoteEntityMsg& out) noexcept;
 
 // dds-pub: one sonar waterfall row (kernel/sensors/sonar.hpp) for the own ship `id`.

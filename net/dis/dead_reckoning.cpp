@@ -142,11 +142,14 @@ void dead_reckon(const DrState& s, const DrCache& c, double t, Vec3& pos, Mat3& 
       break;
     default: pos = s.p0_ecef_m; break;
   }
-  if (rot) {
-    r = s.r0_ecef_from_body + k.e1 * c.r0_w + k.e2 * c.r0_w2;
-  } else {
-    r = s.r0_ecef_from_body;
-  }
+  r = rot ? Mat3(s.r0_ecef_from_body + k.e1 * c.r0_w + k.e2 * c.r0_w2) : s.r0_ecef_from_body;
+}
+
+Mat3 dead_reckon_orientation(uint8_t algorithm, const Mat3& r0, const Mat3& r0_w, const Mat3& r0_w2, double w_norm,
+                             double t) noexcept {
+  if (!dr_rotates(algorithm)) return r0;
+  const DrCoeffs k = coeffs(w_norm, t);
+  return r0 + k.e1 * r0_w + k.e2 * r0_w2;
 }
 
 double rotation_angle(const Mat3& a, const Mat3& b) noexcept {

@@ -62,6 +62,11 @@ struct DrCache {
 [[nodiscard]] DrCache make_cache(const DrState& s) noexcept;
 // Same results as dead_reckon() (to rounding), from the cache.
 void dead_reckon(const DrState& s, const DrCache& c, double t_s, Vec3& pos_ecef_m, Mat3& r_ecef_from_body) noexcept;
+// The orientation part of the cached dead_reckon() alone, from the terms it uses (bit for
+// bit the same): r0 for the non-rotating algorithms, else r0 + e1(t) R0 W + e2(t) R0 W^2.
+// The DDS bridge copies these terms on the kernel thread and calls this on its own thread.
+[[nodiscard]] Mat3 dead_reckon_orientation(uint8_t algorithm, const Mat3& r0_ecef_from_body, const Mat3& r0_w,
+                                           const Mat3& r0_w2, double w_norm, double t_s) noexcept;
 
 // Rotation angle (rad) between two attitudes: the IEEE 1278.1-2012 E.7.5 orientation test.
 [[nodiscard]] double rotation_angle(const Mat3& a, const Mat3& b) noexcept;

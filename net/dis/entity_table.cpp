@@ -128,13 +128,16 @@ void EntityTable::dead_reckon_one(size_t i, int64_t t_ns) noexcept {
   nz_[i] = ned.z();
 }
 
-Mat3 EntityTable::r_ecef_from_body(size_t i) const noexcept {
+double EntityTable::dr_elapsed_s(size_t i) const noexcept {
   const RemoteEntity& e = entities_[i];
   const int64_t at = e.steps_at_update == steps_ ? e.t_update_ns : step_ns_;
-  Vec3 pos;
-  Mat3 r;
-  dead_reckon(e.dr, e.dr_cache, static_cast<double>(at - e.t_update_ns) * 1e-9, pos, r);
-  return r;
+  return static_cast<double>(at - e.t_update_ns) * 1e-9;
+}
+
+Mat3 EntityTable::r_ecef_from_body(size_t i) const noexcept {
+  const RemoteEntity& e = entities_[i];
+  return dead_reckon_orientation(e.dr.algorithm, e.dr.r0_ecef_from_body, e.dr_cache.r0_w, e.dr_cache.r0_w2,
+                                 e.dr_cache.w_norm, dr_elapsed_s(i));
 }
 
 Status EntityTable::update(const EntityState& es, int64_t t_ns) noexcept {

@@ -89,6 +89,9 @@ class EntityTable {
   [[nodiscard]] Vec3 pos_ecef(size_t i) const noexcept { return {px_[i], py_[i], pz_[i]}; }
   [[nodiscard]] Vec3 pos_ned(size_t i) const noexcept { return {nx_[i], ny_[i], nz_[i]}; }  // about the origin
   [[nodiscard]] Mat3 r_ecef_from_body(size_t i) const noexcept;
+  // Seconds from the entity's update to the time its dead-reckoned values are at (the t
+  // that r_ecef_from_body() reckons over).
+  [[nodiscard]] double dr_elapsed_s(size_t i) const noexcept;
   [[nodiscard]] size_t index_of(const RemoteEntity& e) const noexcept {
     return static_cast<size_t>(&e - entities_.data());
   }

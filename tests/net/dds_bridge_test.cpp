@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <thread>
@@ -506,4 +507,43 @@ TEST(DdsQos, TypeNamesFollowRos2Conventions) {
     STRCMP_EQUAL(std::string(ti.type_name).c_str(), descriptor(ti.topic)->m_typename);
     CHECK(ti.dds_name.substr(0, 8) == "rt/keel/");
   }
+}
+
+// Issue 16 item 4: the kernel thread copies a remote entity's dead-reckoning terms and
+// dds-pub reckons its orientation; the published angles are bit for bit those of the
+// table's own r_ecef_from_body at the same time, for every algorithm, before and after
+// steps; and for a rotating algorithm they do move with time.
+TEST_GROUP(DdsSamples){};
+
+TEST(DdsSamples, RemoteOrientationReckonedOnDdsPubIsTheTablesBitForBit) {
+  const dynamics::NedOrigin origin(0.64, -1.31);
+  net::dis::EntityTable table(10'000, 3'600'000'000'000, origin);
+  for (uint8_t a = 0; a <= 9; ++a) {
+    net::dis::EntityState p;
+    p.id = {1, 2, static_cast<uint16_t>(a + 1)};
+    p.location_m = {1321681.23, -4932581.52, 3808464.30};
+    p.velocity_mps = {1.5f, -2.25f, 0.1f};
+    p.orientation = {0.5f, -0.1f, 0.05f};
+    p.dr.algorithm = a;
+    p.dr.accel_mps2 = {0.01f, 0.02f, 0.0f};
+    p.dr.ang_vel_rps = {0.01f, 0.02f, 0.3f};
+    CHECK(table.update(p, 0) == Status::kOk);
+  }
+  RemoteRecord r{};
+  RemoteEntityMsg m{};
+  double psi_moved = 0;
+  for (int64_t t : {int64_t{0}, int64_t{20'000'000}, int64_t{1'020'000'000}}) {
+    if (t > 0) table.step(t);
+    for (size_t i = 0; i < table.size(); ++i) {
+      copy_remote(table, i, t, r);
+      fill_remote_entity(r, m);
+      const dynamics::Euler want = dynamics::euler_from_r_ned_from_body(table.r_ecef_from_body(i));
+      CHECK(std::bit_cast<uint64_t>(want.heading_rad) == std::bit_cast<uint64_t>(m.psi_rad));
+      CHECK(std::bit_cast<uint64_t>(want.pitch_rad) == std::bit_cast<uint64_t>(m.theta_rad));
+      CHECK(std::bit_cast<uint64_t>(want.roll_rad) == std::bit_cast<uint64_t>(m.phi_rad));
+      if (table[i].dr.algorithm == 4) psi_moved = m.psi_rad;
+    }
+  }
+  // DRM(R,V,W) turning at 0.3 rad/s about z for 1.02 s: psi moved from 0.05 by about 0.3.
+  CHECK(psi_moved > 0.05 + 0.25);
 }

@@ -2,12 +2,22 @@
 // bridge and its I/O threads running): VehicleState fill + LatestRing push + the eventfd
 // wake, with the 1 Hz health sample folded in at its real period (every 50th tick).
 // Beside it, its parts: the fill alone, and the eventfd write alone.
+// BM_DdsEmitPaced: the same at a tick's pace (dds-pub asleep at each emit, as in keel run at
+// 50 Hz) with 1,000 DIS remote entities (/1; /0: none) (64 handed off a tick, DRM(R,V,W)), on the kernel
+// thread's CPU clock; its floor, BM_DdsFloorRingCopyPerTick, is copying the same samples into
+// rings and nothing else (issue 16 item 4: the kernel thread's share of DDS down to that).
 #include <benchmark/benchmark.h>
 
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <ctime>
 #include <memory>
+#include <numbers>
+#include <thread>
+
+#include "kernel/spsc_ring.hpp"
+#include "net/dis/entity_table.hpp"
 
 #include "kernel/clock.hpp"
 #include "kernel/kernel.hpp"
@@ -73,5 +83,116 @@ void BM_DdsEventfdWake(benchmark::State& state) {
   ::close(fd);
 }
 BENCHMARK(BM_DdsEventfdWake);
+
+int64_t thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+net::dis::EntityState remote_sample(uint16_t entity) {
+  net::dis::EntityState p;
+  p.id = {1, 2, entity};
+  p.type = {1, 4, 225, 3, 5, 1, 0};
+  p.location_m = {1321681.23 + entity, -4932581.52, 3808464.30};
+  p.velocity_mps = {1.5f, -2.25f, 0.1f};
+  p.orientation = {0.5f, -0.1f, 0.05f};
+  p.dr.algorithm = 4;  // DRM(R,V,W): the orientation rotates
+  p.dr.accel_mps2 = {0.01f, 0.02f, 0.0f};
+  p.dr.ang_vel_rps = {0.001f, 0.002f, 0.05f};
+  p.marking.set("BENCH");
+  return p;
+}
+
+struct RemoteTable {
+  RemoteTable() : table(10'000, 3'600'000'000'000, origin) {
+    for (uint16_t i = 1; i <= 1'000; ++i) (void)table.update(remote_sample(i), 0);
+    table.step(20'000'000);
+  }
+  keel::dynamics::NedOrigin origin{36.9 * std::numbers::pi / 180, -75.0 * std::numbers::pi / 180};
+  net::dis::EntityTable table;
+};
+
+void BM_DdsEmitPaced(benchmark::State& state) {
+  kernel::SimClock clock;
+  kernel::KernelConfig kc;
+  kernel::Kernel k(kc, clock);
+  kernel::OwnShip own;
+  own.pos_ned_m = {1, 2, 100};
+  RemoteTable rt;
+  net::dds::DdsConfig cfg;
+  cfg.domain_id = bench_domain();
+  net::dds::Feeds feeds;
+  feeds.ownship = &own;
+  feeds.kernel = &k;
+  if (state.range(0) != 0) feeds.remotes = &rt.table;
+  std::string err;
+  auto bridge = net::dds::Bridge::create(cfg, feeds, kc.rate_hz, err);
+  if (!bridge) {
+    state.SkipWithError(err.c_str());
+    return;
+  }
+  bridge->freeze();
+  kernel::TickContext ctx;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // dds-pub drains and sleeps
+    state.ResumeTiming();
+    const int64_t c0 = thread_cpu_ns();
+    bridge->emit(ctx);
+    const int64_t c1 = thread_cpu_ns();
+    state.SetIterationTime(static_cast<double>(c1 - c0) * 1e-9);
+    ++ctx.tick;
+    ctx.sim_time_ns += 20'000'000;
+  }
+  bridge->stop();
+  const auto s = bridge->stats();
+  state.counters["remote_handed_off_per_tick"] =
+      static_cast<double>(s.handed_off[static_cast<size_t>(net::dds::Topic::kRemoteEntities)]) /
+      static_cast<double>(state.iterations());
+  state.counters["ring_dropped"] = static_cast<double>(s.ring_dropped[0] + s.ring_dropped[2]);
+  state.counters["wakes_per_tick"] = static_cast<double>(s.pub_wakes) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_DdsEmitPaced)->Arg(1)->Arg(0)->UseManualTime()->Iterations(400);  // 1: with the remotes
+
+// The floor: a VehicleState and 64 remote entity records copied (plain copies of the table's
+// stored fields) into rings of the bridge's sizes, on the same CPU clock.
+void BM_DdsFloorRingCopyPerTick(benchmark::State& state) {
+  RemoteTable rt;
+  kernel::OwnShip own;
+  auto vring = std::make_unique<kernel::LatestRing<net::dds::VehicleStateMsg, 8>>();
+  auto rring = std::make_unique<kernel::LatestRing<net::dds::RemoteRecord, 1024>>();
+  net::dds::VehicleStateMsg vs{};
+  net::dds::RemoteRecord rr{};
+  size_t next = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    while (vring->pop(vs)) {
+    }
+    while (rring->pop(rr)) {
+    }
+    state.ResumeTiming();
+    const int64_t c0 = thread_cpu_ns();
+    net::dds::fill_vehicle_state(own, 1, vs);
+    vring->push(vs);
+    for (int i = 0; i < 64; ++i, next = (next + 1) % rt.table.size()) {
+      const net::dis::RemoteEntity& e = rt.table[next];
+      rr.site = e.id.site;
+      rr.application = e.id.application;
+      rr.entity = e.id.entity;
+      rr.t_update_ns = e.t_update_ns;
+      rr.updates = e.updates;
+      const net::dis::Vec3 p = rt.table.pos_ecef(next), n = rt.table.pos_ned(next);
+      for (Eigen::Index j = 0; j < 3; ++j) {
+        rr.pos_ecef_m[static_cast<size_t>(j)] = p(j);
+        rr.pos_ned_m[static_cast<size_t>(j)] = n(j);
+      }
+      rring->push(rr);
+    }
+    const int64_t c1 = thread_cpu_ns();
+    state.SetIterationTime(static_cast<double>(c1 - c0) * 1e-9);
+  }
+}
+BENCHMARK(BM_DdsFloorRingCopyPerTick)->UseManualTime()->Iterations(400);
 
 }  // namespace
