@@ -8,7 +8,7 @@
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
-plan 10
+plan 11
 . "$here/can_lib.sh"
 tmp=$(mktemp -d /tmp/keel-cannelloni-bus.XXXXXX)
 pids=()
@@ -36,7 +36,7 @@ pk=$(free_udp_port)
 pt=$(free_udp_port)
 while [[ $pt == "$pk" ]]; do pt=$(free_udp_port); done
 "$KEEL_BIN/keel" run --config "$cfg" --no-realtime --quiet --crew-keys "$tmp/keys.toml" --duration 5 \
-  --can "cannelloni:127.0.0.1:$pt:$pk" --log "$tmp/input.log" >"$tmp/summary.json" 2>"$tmp/keel.err" &
+  --can "cannelloni:127.0.0.1:$pt:$pk" --log "$tmp/input.log" --can-log "$tmp/can.log" >"$tmp/summary.json" 2>"$tmp/keel.err" &
 keel_pid=$!
 pids+=("$keel_pid")
 # Wait (bounded) for the bus to be open: a condition, not a fixed sleep.
@@ -90,6 +90,14 @@ check "MsCrew shows the remote bus-off as advisory remote_bus_state with its rea
   test "$(get remote_bus_off)" -gt 0 -a "$(get remote_reason_bus_off)" -gt 0
 check "the master state kept coming through the injection (largest MsCrew gap $(get max_gap_s) s) and station 1 holds the helm ($(get helm1) frames)" \
   /usr/bin/python3 -c "import sys; sys.exit(0 if $(get max_gap_s) <= 0.5 and $(get helm1) > 0 else 1)"
+
+# --can-log keeps them advisory: each error frame logged with Keel's "bridged" marker (on
+# main before the fix they were logged as the local bus's own), and the log reads back.
+# (an 8-digit id from 2: CAN_ERR_FLAG, an error frame)
+bridged=$(grep -cE '^\([0-9.]+\) [^ ]+ 2[0-9A-F]{7}#[0-9A-F]* bridged$' "$tmp/can.log")
+local_err=$(grep -cE '^\([0-9.]+\) [^ ]+ 2[0-9A-F]{7}#[0-9A-F]*$' "$tmp/can.log")
+check "--can-log: the peer's 4 error frames logged as bridged ($bridged), none as local ($local_err), and the log reads back" \
+  bash -c '[[ $1 == 4 && $2 == 0 ]] && "$3/keel-cantool" play --can inproc "$4" 2>/dev/null' _ "$bridged" "$local_err" "$KEEL_BIN" "$tmp/can.log"
 
 "$KEEL_BIN/keel" replay --quiet "$tmp/input.log" >"$tmp/replay.json" 2>"$tmp/replay.err"
 rc=$?
