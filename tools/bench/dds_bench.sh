@@ -2,7 +2,11 @@
 # VehicleState publish-to-receive latency between two processes (keel-dds-latency: a Keel
 # kernel at 200 Hz with the DDS bridge -> a subscriber process), beside Cyclone's own
 # ddsperf ping/pong measured in the same run with the same payload size. Reported:
-# medians, and the ratio of Keel's one-way median to ddsperf's one-way (round trip / 2).
+# medians, and the ratio of Keel's one-way median to ddsperf's one-way (round trip / 2)
+# in waitset mode: the thread hops of Keel's path after dds_write (the writer's sendmsg,
+# Cyclone's receive thread, a waitset thread that takes). Keel's path has one hop more
+# before it (the kernel thread's hand-off to dds-pub); ddsperf's default, listener mode
+# (the receive thread answers itself, one hop fewer) is shown beside it.
 # In a private network namespace when the host allows it (loopback only either way).
 set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -22,13 +26,17 @@ domain=$((150 + $$ % 80))
 size=352  # ~ the serialized VehicleState (fixed-size doubles)
 secs=${KEEL_DDS_BENCH_SECONDS:-6}
 
-# ddsperf: round trip at 200 Hz with a VehicleState-sized payload.
-ddsperf -i "$domain" -D $((secs + 2)) pong >/dev/null 2>&1 &
-pong=$!
-sleep 0.5
-ddsperf -i "$domain" -D "$secs" ping 200Hz size "$size" >"$tmp/ping.out" 2>&1
-wait "$pong"
-ddsperf_rtt_us=$(sed -nE 's/.* 50% ([0-9.]+)us .*/\1/p' "$tmp/ping.out" | sort -n | awk '{a[NR]=$1} END {if (NR) print a[int((NR+1)/2)]}')
+# ddsperf: round trip at 200 Hz with a VehicleState-sized payload, waitset and listener.
+rtt() {  # mode domain -> median over ddsperf's per-second 50% round-trip figures (us)
+  ddsperf -i "$2" -D $((secs + 2)) pong "$1" >/dev/null 2>&1 &
+  local pong=$!
+  sleep 0.5
+  ddsperf -i "$2" -D "$secs" ping 200Hz size "$size" "$1" >"$tmp/ping-$1.out" 2>&1
+  wait "$pong"
+  sed -nE 's/.* 50% ([0-9.]+)us .*/\1/p' "$tmp/ping-$1.out" | sort -n | awk '{a[NR]=$1} END {if (NR) print a[int((NR+1)/2)]}'
+}
+ddsperf_rtt_us=$(rtt waitset "$domain")
+ddsperf_listener_rtt_us=$(rtt listener "$((domain + 2))")
 
 # Keel: kernel emit -> LatestRing -> dds-pub -> dds_write ... dds_take in another process.
 n=$((200 * (secs - 1)))
@@ -37,14 +45,16 @@ subp=$!
 sleep 0.5
 "$bin/keel-dds-latency" pub --domain "$((domain + 1))" --rate 200 --duration "$secs" >"$tmp/pub.json"
 wait "$subp"
-/usr/bin/python3 - "$tmp/sub.json" "$tmp/pub.json" "${ddsperf_rtt_us:-0}" <<'PY'
+/usr/bin/python3 - "$tmp/sub.json" "$tmp/pub.json" "${ddsperf_rtt_us:-0}" "${ddsperf_listener_rtt_us:-0}" <<'PY'
 import json, sys
 sub = json.loads(open(sys.argv[1]).read() or "{}")
 pub = json.loads(open(sys.argv[2]).read() or "{}")
-rtt = float(sys.argv[3])
+rtt, rtt_l = float(sys.argv[3]), float(sys.argv[4])
 print(f"{'case':44s} {'p50 us':>10s} {'p90 us':>10s} {'p99 us':>10s}  notes")
 if rtt > 0:
-    print(f"{'ddsperf ping/pong round trip (baseline)':44s} {rtt:10.1f} {'':>10s} {'':>10s}  one-way ~ {rtt/2:.1f} us")
+    print(f"{'ddsperf ping/pong round trip (baseline)':44s} {rtt:10.1f} {'':>10s} {'':>10s}  one-way ~ {rtt/2:.1f} us (waitset)")
+if rtt_l > 0:
+    print(f"{'ddsperf ping/pong round trip, listener':44s} {rtt_l:10.1f} {'':>10s} {'':>10s}  one-way ~ {rtt_l/2:.1f} us (one hop fewer)")
 if sub.get("count"):
     print(f"{'keel VehicleState one-way (emit -> take)':44s} {sub['p50_us']:10.1f} {sub['p90_us']:10.1f} {sub['p99_us']:10.1f}  "
           f"{sub['count']} samples, allocs_after_freeze {pub.get('allocs_after_freeze')}")

@@ -260,10 +260,13 @@ def main():
     m = re.search(r"ratio keel one-way p50 / ddsperf one-way p50: ([0-9.]+)", p.stdout)
     m1 = re.search(r"keel VehicleState one-way \(emit -> take\)\s+([0-9.]+)", p.stdout)
     m2 = re.search(r"ddsperf ping/pong round trip \(baseline\)\s+([0-9.]+)", p.stdout)
+    m3 = re.search(r"ddsperf ping/pong round trip, listener\s+([0-9.]+)", p.stdout)
     if m and m1 and m2:
         put("dds_latency_ratio_vs_ddsperf", float(m.group(1)), "x",
-            "ddsperf ping/pong one-way (round trip / 2), same payload and rate", float(m2.group(1)) / 2,
-            float(m.group(1)), "<= 1.5", note=f"keel one-way p50 {m1.group(1)} us")
+            "ddsperf ping/pong one-way (round trip / 2) in waitset mode, same payload and rate", float(m2.group(1)) / 2,
+            float(m.group(1)), "<= 1.5",
+            note=f"keel one-way p50 {m1.group(1)} us (one hop more than ddsperf waitset: kernel thread -> dds-pub)"
+                 + (f"; ddsperf listener one-way {float(m3.group(1)) / 2:.1f} us" if m3 else ""))
     else:
         put("dds_latency_ratio_vs_ddsperf", None, "x", "ddsperf", None, None, "<= 1.5",
             note="dds_bench.sh gave no figures: " + p.stdout[-200:].replace("\n", " "))
