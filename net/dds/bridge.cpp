@@ -132,6 +132,11 @@ struct Bridge::Impl {
   std::thread sub_thread;
   bool started = false;
 
+  ~Impl() {
+    // The participant first: its reader's admit() (a Cyclone thread) uses the slots below.
+    pp.reset();
+  }
+
   [[nodiscard]] uint64_t ring_dropped_total() const noexcept {
     return vehicle_ring.dropped() + (feeds.master ? feeds.master->dropped() : 0) +
            remote_ring.dropped() + health_ring.dropped() + (feeds.waterfall ? feeds.waterfall->dropped() : 0);
