@@ -20,6 +20,7 @@ LatencyResult receive_vehicle_state_latency(uint32_t domain_id, uint64_t count, 
     return res;
   }
   res.one_way_ns.reserve(count);
+  res.write_to_take_ns.reserve(count);
   const auto t0 = std::chrono::steady_clock::now();
   VehicleStateMsg m{};
   void* p = &m;
@@ -31,7 +32,11 @@ LatencyResult receive_vehicle_state_latency(uint32_t domain_id, uint64_t count, 
       timespec ts{};
       clock_gettime(CLOCK_MONOTONIC, &ts);
       const int64_t now = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-      if (si.valid_data && res.one_way_ns.size() < count) res.one_way_ns.push_back(now - m.t_sample_ns);
+      const dds_time_t now_rt = dds_time();
+      if (si.valid_data && res.one_way_ns.size() < count) {
+        res.one_way_ns.push_back(now - m.t_sample_ns);
+        res.write_to_take_ns.push_back(now_rt - si.source_timestamp);
+      }
     }
   }
   return res;

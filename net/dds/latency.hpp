@@ -12,6 +12,10 @@ namespace keel::net::dds {
 
 struct LatencyResult {
   std::vector<int64_t> one_way_ns;  // in arrival order
+  // Of each, the part from dds_write (the sample's source timestamp, CLOCK_REALTIME as
+  // Cyclone stamps it) to dds_take (dds_time() there): what ddsperf's one-way measures;
+  // one_way - this is the kernel thread's hand-off to dds-pub and dds-pub's wake-up.
+  std::vector<int64_t> write_to_take_ns;
   std::string error;
 };
 

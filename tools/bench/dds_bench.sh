@@ -58,6 +58,9 @@ if rtt_l > 0:
 if sub.get("count"):
     print(f"{'keel VehicleState one-way (emit -> take)':44s} {sub['p50_us']:10.1f} {sub['p90_us']:10.1f} {sub['p99_us']:10.1f}  "
           f"{sub['count']} samples, allocs_after_freeze {pub.get('allocs_after_freeze')}")
+    if "write_to_take_p50_us" in sub:
+        print(f"{'  of it dds_write -> take (source timestamp)':44s} {sub['write_to_take_p50_us']:10.1f} "
+              f"{sub['write_to_take_p90_us']:10.1f} {'':>10s}  the rest: emit -> dds-pub's dds_write")
 if rtt > 0 and sub.get("count"):
     print(f"ratio keel one-way p50 / ddsperf one-way p50: {sub['p50_us'] / (rtt / 2):.2f}")
 else:

@@ -4,7 +4,8 @@
 //     stamps OwnShip.t_sample_ns with CLOCK_MONOTONIC each tick: the real hand-off path
 //     (emit -> LatestRing -> eventfd -> dds-pub -> dds_write).
 //   keel-dds-latency sub --count 1000 [--timeout S] [--domain D]
-//     receives and prints one JSON object: count, p50/p90/p99/max one-way latency in us.
+//     receives and prints one JSON object: count, p50/p90/p99/max one-way latency in us,
+//     and p50/p90 of its part from dds_write to dds_take (the source timestamp).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -76,6 +77,8 @@ int main(int argc, char** argv) {
     j["p90_us"] = pct(r.one_way_ns, 0.9);
     j["p99_us"] = pct(r.one_way_ns, 0.99);
     j["max_us"] = pct(r.one_way_ns, 1.0);
+    j["write_to_take_p50_us"] = pct(r.write_to_take_ns, 0.5);
+    j["write_to_take_p90_us"] = pct(r.write_to_take_ns, 0.9);
     std::cout << j.dump() << std::endl;
     return r.one_way_ns.size() == count ? 0 : 1;
   }
