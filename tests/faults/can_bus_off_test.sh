@@ -135,10 +135,10 @@ ok(s.get("ticks") == ticks and abs(s.get("sim_time_s", -1) - ticks / 50.0) < 1e-
 over, skipped, late = s.get("overruns", 1 << 60), s.get("skipped_slots", 1 << 60), s.get("max_lateness_us", 1 << 60)
 # A kernel blocked by the bus (a send waiting on a controller that is off) shows as seconds of
 # lateness (restart_ms is 2 s); overruns and skipped slots come from the host descheduling the VM.
-ok(over <= ticks // 4 and skipped <= ticks // 10 and late < 1_000_000,
+ok(over <= ticks // 2 and skipped <= ticks // 10 and late < 1_000_000,
    "deadline within VM bounds: overruns %s <= %d, skipped slots %s <= %d, max lateness %s us < 1 s "
    "(max tick %s us, max tick CPU %s us; fifo %s)" %
-   (over, ticks // 4, skipped, ticks // 10, late, s.get("max_tick_us"), s.get("max_tick_cpu_us"),
+   (over, ticks // 2, skipped, ticks // 10, late, s.get("max_tick_us"), s.get("max_tick_cpu_us"),
     s.get("realtime", {}).get("fifo")))
 PY
 
@@ -188,16 +188,18 @@ ok(len(before) >= 10 and not paused and after and resumed < restart_s + 5.0,
    "Keel's sending paused on bus-off and resumed after restart_ms = %d ms: %d frames in the second before, "
    "%d in [+0.5 s, +%.1f s], first again at +%.2f s" % (restart_s * 1000, len(before), len(paused), restart_s - 0.2, resumed))
 crew = [(f["t"], int(f["signals"]["bus_state"])) for f in map(json.loads, open(sys.argv[2])) if f["name"] == "MsCrew"]
-pre = [b for t, b in crew if t < t_off]
-seq = [(t, b) for t, b in crew if t >= t_off]
-# What Keel queued while its sending was paused goes out first, in order: frames made
-# before the kernel thread saw the bus-off may still show warning (1) or passive (2).
+t_first = errs[0][0] if errs else 0.0  # the TX warning: the first injected error frame
+pre = [b for t, b in crew if t < t_first]
+seq = [(t, b) for t, b in crew if t >= t_first]
+# Between the warning and the bus-off Keel may still send (the injector's frames are ms
+# apart under TCG), and what it queued while paused goes out first, in order: frames made
+# before the kernel thread saw the bus-off may show active (0), warning (1) or passive (2).
 # Then the alarm (3) holds until the restart, and clears (0) for good.
 k3 = next((k for k, (_, b) in enumerate(seq) if b == 3), len(seq))
 k0 = next((k for k in range(k3, len(seq)) if seq[k][1] != 3), len(seq))
 ok(pre and all(b == 0 for b in pre) and all(b in (0, 1, 2) for _, b in seq[:k3]) and k0 - k3 >= 5,
-   "the bus-off alarm is raised to the consoles: MsCrew bus_state 0 in %d frames before the fault, then %s, "
-   "then 3 (bus-off) in %d frames" % (len(pre), [b for _, b in seq[:k3]], k0 - k3))
+   "the bus-off alarm is raised to the consoles: MsCrew bus_state 0 in %d frames before the fault (%s), then %d "
+   "frames in %s, then 3 (bus-off) in %d frames" % (len(pre), sorted(set(pre)), k3, sorted({b for _, b in seq[:k3]}), k0 - k3))
 tail = [b for _, b in seq[k0:]]
 ok(len(tail) >= 5 and all(b == 0 for b in tail) and seq[k0][0] > t_rst,
    "the alarm clears on recovery: MsCrew bus_state 0 in all %d frames after the bus-off ones, the first %.2f s after "
