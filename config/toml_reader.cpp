@@ -162,6 +162,26 @@ namespace {
 // hold a '}', so the screen refuses nothing valid; it follows strings, comments and
 // brackets so that only the lines toml++ reads as table headers are checked. Returns the
 // line and what is wrong, or nullopt.
+// A backslash in a basic string at t[i]: toml++ 3.3.0 asks is_whitespace() of the
+// character after it (and, in a multi-line string, of the first one after a line-ending
+// backslash's run of whitespace), which runs into TOML_UNREACHABLE for some non-ASCII code
+// points (U+FEEF: tools/fuzz/crew, issue 16). None is a valid escape; after a line-ending
+// backslash one is valid TOML that this parser cannot read, so both are refused.
+std::optional<std::string> escape_then_non_ascii(std::string_view t, size_t i, bool multi_line) {
+  size_t j = i + 1;
+  if (j < t.size() && static_cast<unsigned char>(t[j]) >= 0x80) {
+    return std::string("an escape ('\\') followed by a non-ASCII character; allowed: \\b \\t \\n \\f \\r \\\" "
+                       "\\\\ \\uXXXX \\UXXXXXXXX");
+  }
+  if (!multi_line) return std::nullopt;
+  while (j < t.size() && (t[j] == ' ' || t[j] == '\t' || t[j] == '\r' || t[j] == '\n')) ++j;
+  if (j > i + 1 && j < t.size() && static_cast<unsigned char>(t[j]) >= 0x80) {
+    return std::string("a line-ending backslash followed by a non-ASCII character (not readable here: "
+                       "escape it as \\uXXXX, or end the line without a backslash)");
+  }
+  return std::nullopt;
+}
+
 std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) {
   auto key_start = [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
@@ -230,12 +250,18 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
         i += 3;
         while (i < n && !(t[i] == c && i + 2 < n && t[i + 1] == c && t[i + 2] == c)) {
           if (t[i] == '\n') ++line;
+          if (basic && t[i] == '\\') {
+            if (auto bad = escape_then_non_ascii(t, i, true)) return std::make_pair(line, *bad);
+          }
           i += (basic && t[i] == '\\' && i + 1 < n && t[i + 1] != '\n') ? size_t{2} : size_t{1};
         }
         i = i + 3 < n ? i + 3 : n;
       } else {
         ++i;
         while (i < n && t[i] != c && t[i] != '\n') {
+          if (basic && t[i] == '\\') {
+            if (auto bad = escape_then_non_ascii(t, i, false)) return std::make_pair(line, *bad);
+          }
           i += (basic && t[i] == '\\' && i + 1 < n && t[i + 1] != '\n') ? size_t{2} : size_t{1};
         }
         if (i < n && t[i] == c) ++i;

@@ -224,3 +224,21 @@ TEST(TomlReader, AMessageQuotingAValueStaysOneLine) {
   LONGS_EQUAL(1, diag.warnings().size());
   STRCMP_EQUAL("v.toml:2: k\\ney: warning: a\\rb", diag.warnings()[0].c_str());
 }
+
+// Regression (tools/fuzz/crew, issue 16): toml++ 3.3.0 ran into TOML_UNREACHABLE (undefined
+// behaviour) on a backslash followed by some non-ASCII characters in a basic string (U+FEEF),
+// directly or after a line-ending backslash's whitespace; both are refused naming the line.
+TEST(TomlReader, AnEscapeBeforeANonAsciiCharacterIsASyntaxErrorNotUndefinedBehaviour) {
+  for (const char* text : {"x = \"\"\"a\\\xef\xbb\xaf\"\"\"\n", "x = \"a\\\xef\xbb\xaf\"\n",
+                           "y = 1\nx = \"\"\"a\\  \n  \xef\xbb\xaf\"\"\"\n", "x = [\"\"\"\"\n U4\nup=\r\nn\\\xef\xbb\xafm 0.\\n[\"!"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "e.toml", d) == nullptr, text);
+    CHECK_TEXT(d.lines().size() == 1 && d.lines()[0].rfind("e.toml:", 0) == 0 &&
+                   d.lines()[0].find("non-ASCII") != std::string::npos,
+               d.text().c_str());
+  }
+  // Escaped backslashes and non-ASCII text that no backslash precedes still parse.
+  Diagnostics d;
+  auto doc = Document::parse_text("a = \"\\\\\xc3\xa9\"\nb = \"\"\"\\\\\n\xc3\xa9\"\"\"\nc = \"\"\"x\\\n  y \xc3\xa9\"\"\"\n", "ok.toml", d);
+  CHECK_TEXT(doc != nullptr, d.text().c_str());
+}
