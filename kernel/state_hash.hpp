@@ -4,6 +4,7 @@
 // FNV-1a 64: not cryptographic (it need not be), allocation-free, a few ns per field.
 #pragma once
 
+#include <array>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -27,11 +28,23 @@ class StateHasher {
       h_ *= kPrime;
     }
   }
+  // Byte by byte, low byte first. A zero byte leaves h ^ 0 = h, so it only multiplies by
+  // kPrime, and a run of k zero bytes is one multiplication by kPrime^k (mod 2^64, exact):
+  // state is mostly zeros, small counters, enums and round doubles, so this skips most of
+  // the serial xor-multiply chain (4 cycles a byte) without changing a single digest.
   void u64(uint64_t v) noexcept {
-    for (int i = 0; i < 8; ++i) {
-      h_ ^= (v >> (8 * i)) & 0xffU;
+    if (v == 0) {
+      h_ *= kPow[8];
+      return;
+    }
+    const auto low = static_cast<unsigned>(std::countr_zero(v)) / 8U;   // zero bytes below
+    const auto high = static_cast<unsigned>(std::countl_zero(v)) / 8U;  // zero bytes above
+    if (low != 0) h_ *= kPow[low];
+    for (unsigned i = low; i < 8U - high; ++i) {
+      h_ ^= (v >> (8U * i)) & 0xffU;
       h_ *= kPrime;
     }
+    if (high != 0) h_ *= kPow[high];
   }
   void i64(int64_t v) noexcept { u64(static_cast<uint64_t>(v)); }
   void f64(double v) noexcept { u64(std::bit_cast<uint64_t>(v)); }
@@ -56,6 +69,12 @@ class StateHasher {
   [[nodiscard]] uint64_t digest() const noexcept { return h_; }
 
  private:
+  static constexpr std::array<uint64_t, 9> kPow = [] {
+    std::array<uint64_t, 9> p{};
+    p[0] = 1;
+    for (size_t i = 1; i < p.size(); ++i) p[i] = p[i - 1] * kPrime;
+    return p;
+  }();
   uint64_t h_;
 };
 
