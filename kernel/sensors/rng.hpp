@@ -14,12 +14,16 @@ namespace keel::kernel::sensors {
 class Rng {
  public:
   explicit Rng(uint64_t seed = 1) noexcept : s_(seed) {}
+  static constexpr uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
   uint64_t next() noexcept {
-    uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
+    uint64_t z = (s_ += kGamma);
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return z ^ (z >> 31);
   }
+  // Skips n draws of next(): the state is a counter (s += gamma per draw), so this leaves it
+  // exactly where n calls would (normal() is two draws).
+  void discard(uint64_t n) noexcept { s_ += n * kGamma; }
   // Uniform in (0, 1).
   double uniform() noexcept { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
   // Standard normal.

@@ -84,10 +84,13 @@ void SensorsComponent::step(const TickContext& ctx) noexcept {
     trackers_full_seen_ = trackers_->full();
     rej_.count(r_trackers_full_, ctx.tick, 0, "every tracker taken");
   }
-  // Rows every interval whether or not a display reads them, from their own error stream:
-  // the simulation (its hash, the bearings' errors) is the same with DDS attached or not,
-  // so a live run with a display replays to the same state.
-  if (sonar_.waterfall(cl, own_, t_ns, waterfall_rng_, row_)) {
+  // Rows every interval from their own error stream, computed only when a display reads
+  // them; without a reader the schedule, the row count and the stream advance exactly as
+  // computing them would, so the simulation (its hash, the bearings' errors) is the same
+  // with DDS attached or not and a live run with a display replays to the same state.
+  if (ring_count_ == 0) {
+    (void)sonar_.skip_waterfall(t_ns, waterfall_rng_);
+  } else if (sonar_.waterfall(cl, own_, t_ns, waterfall_rng_, row_)) {
     for (size_t i = 0; i < ring_count_; ++i) rings_[i]->push(row_);
   }
 

@@ -17,9 +17,11 @@
 // Outputs:
 //  - readout(): SensorReadout for the master state (crew copies it in emit).
 //  - trackers(), solution(), sent_solution() (fire control's target solution input).
-//  - waterfall rows (sonar.hpp: kWaterfallBins levels every waterfall_interval_s, computed
-//    whether or not anyone reads them, with their own error stream) into a LatestRing per
-//    reader (add_waterfall_reader(), configure phase; the DDS bridge's dds-pub pops it).
+//  - waterfall rows (sonar.hpp: kWaterfallBins levels every waterfall_interval_s, with their
+//    own error stream) into a LatestRing per reader (add_waterfall_reader(), configure
+//    phase; the DDS bridge's dds-pub pops it). Computed only when there is a reader; without
+//    one the row schedule and error stream advance identically (the state hash does not
+//    depend on whether a reader is attached).
 //  - Refusals, counted by reason (Rejections): a mark that cannot be made
 //    (periscope.mast_not_raised, .head_under, .outside_fov, .hidden_by_sea,
 //    .beyond_horizon, .beyond_visibility; subject: the contact's entity number or 0), a

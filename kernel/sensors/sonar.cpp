@@ -96,14 +96,26 @@ bool Sonar::step(const kernel::ContactList& contacts, const OwnShip& own, int64_
   return true;
 }
 
-bool Sonar::waterfall(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng,
-                      WaterfallRow& row) noexcept {
+bool Sonar::row_due(int64_t t_ns) noexcept {
   if (!s_.present || t_ns < next_row_ns_) return false;
   // Due times on the interval's own grid (not this tick + interval), so the row rate is the
   // configured one whatever the tick rate; after a gap (late start), the next row one
   // interval on, never a burst.
   const int64_t iv = interval_ns(s_.waterfall_interval_s);
   next_row_ns_ = next_row_ns_ + iv > t_ns ? next_row_ns_ + iv : t_ns + iv;
+  ++rows_;
+  return true;
+}
+
+bool Sonar::skip_waterfall(int64_t t_ns, Rng& rng) noexcept {
+  if (!row_due(t_ns)) return false;
+  rng.discard(kWaterfallDraws);
+  return true;
+}
+
+bool Sonar::waterfall(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng,
+                      WaterfallRow& row) noexcept {
+  if (!row_due(t_ns)) return false;
   const double floor_db = noise_db(own.speed_mps) - s_.directivity_index_db;
   struct Src {
     double bearing_rad, power;  // received level as a power ratio, 10^(RL / 10)
@@ -121,7 +133,7 @@ bool Sonar::waterfall(const kernel::ContactList& contacts, const OwnShip& own, i
     if (rl < floor_db - 20.0) continue;
     src[ns++] = {std::atan2(de, dn), std::pow(10.0, rl / 10.0)};
   }
-  row.seq = ++rows_;
+  row.seq = rows_;
   row.t_sample_ns = t_ns;
   row.interval_s = static_cast<float>(s_.waterfall_interval_s);
   row.beamwidth_deg = static_cast<float>(s_.beamwidth_rad * 180.0 / kPi);

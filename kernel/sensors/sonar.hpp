@@ -71,6 +71,13 @@ class Sonar {
   bool step(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, TrackerTable& trackers, Rng& rng) noexcept;
   // A waterfall row when one is due at t_ns (true), into `row`.
   bool waterfall(const kernel::ContactList& contacts, const OwnShip& own, int64_t t_ns, Rng& rng, WaterfallRow& row) noexcept;
+  // The same when nobody reads the rows: when a row is due (true), the schedule, the row
+  // count and `rng` advance exactly as waterfall() would move them (kWaterfallDraws draws
+  // a row), without computing the levels. Row levels are not simulation state; the state
+  // hash is therefore the same with a reader attached or not.
+  bool skip_waterfall(int64_t t_ns, Rng& rng) noexcept;
+  // Draws of Rng::next() a row takes: one normal (two draws) per bin.
+  static constexpr uint64_t kWaterfallDraws = 2 * kWaterfallBins;
 
   [[nodiscard]] uint64_t bearings() const noexcept { return bearings_; }
   [[nodiscard]] uint64_t detected() const noexcept { return detected_; }  // contacts held in the last interval
@@ -83,6 +90,8 @@ class Sonar {
   }
 
  private:
+  bool row_due(int64_t t_ns) noexcept;
+
   const SensorsConfig& cfg_;
   const SonarConfig& s_;
   int sea_state_;

@@ -168,3 +168,40 @@ TEST(Sonar, WaterfallRowsKeepTheConfiguredRateAtAnyTickRate) {
     }
   }
 }
+
+TEST(Sonar, DiscardLeavesTheGeneratorWhereTheDrawsWould) {
+  Rng a(99), b(99);
+  for (int i = 0; i < 1000; ++i) (void)a.next();
+  b.discard(1000);
+  UNSIGNED_LONGLONGS_EQUAL(a.next(), b.next());
+  for (int i = 0; i < 180; ++i) (void)a.normal();
+  b.discard(Sonar::kWaterfallDraws);
+  UNSIGNED_LONGLONGS_EQUAL(a.next(), b.next());
+}
+
+// A skipped row (nobody reads it) moves the schedule, the row count and the error stream
+// exactly as a computed one: same sonar state, same generator, row after row.
+TEST(Sonar, SkippedWaterfallRowsAdvanceLikeComputedOnes) {
+  const SensorsConfig cfg = shipped_config();
+  Sonar computed(cfg, 3), skipped(cfg, 3);
+  Rng rc(5), rs(5);
+  FakeContacts contacts;
+  contacts.add(contact_id(1, 1, 1), kMerchant, 8'000.0, 3'000.0, 200, 12);
+  const OwnShip own = own_at(0, 0, 100.0, 30.0, 6.0);
+  WaterfallRow row;
+  int rows = 0;
+  for (int64_t t = 0; t < 30'000'000'000; t += 100'000'000) {
+    const bool a = computed.waterfall(contacts, own, t, rc, row);
+    const bool b = skipped.skip_waterfall(t, rs);
+    CHECK_EQUAL(a, b);
+    rows += a ? 1 : 0;
+    StateHasher ha, hb;
+    computed.hash_state(ha);
+    skipped.hash_state(hb);
+    rc.hash_state(ha);
+    rs.hash_state(hb);
+    UNSIGNED_LONGLONGS_EQUAL(ha.digest(), hb.digest());
+  }
+  LONGS_EQUAL(30, rows);
+  LONGS_EQUAL(30, row.seq);
+}

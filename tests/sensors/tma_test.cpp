@@ -27,8 +27,10 @@ struct TmaRun {
   double leg_s = 360;  // each leg
   double target_range_m = 8000, target_bearing_deg = 45, target_course = 270, target_kn = 12;
   uint64_t seed = 1;
+  bool waterfall_reader = false;  // attach a reader (the DDS bridge's) and drain it
   uint64_t allocs = 0;
   uint64_t hash = 0;
+  uint64_t rows_read = 0;
   template <typename F>
   void run(double total_s, F&& each_minute) {
     SensorsConfig cfg = shipped_config();
@@ -41,6 +43,8 @@ struct TmaRun {
     Rejections rej;
     const keel::dynamics::WaveField calm;
     SensorsComponent s(cfg, controls, own, &contacts, calm, rej);
+    WaterfallRing* ring = waterfall_reader ? s.add_waterfall_reader() : nullptr;
+    WaterfallRow row;
     const keel::alloc::Counts before = keel::alloc::this_thread();
     const auto ticks = static_cast<int64_t>(total_s * 10);
     for (int64_t k = 0; k < ticks; ++k) {
@@ -62,6 +66,7 @@ struct TmaRun {
       ctx.dt_ns = kS / 10;
       ctx.dt_s = 0.1;
       s.step(ctx);
+      while (ring != nullptr && ring->pop(row)) ++rows_read;
       if ((k + 1) % 600 == 0) each_minute(t, s, own, contacts.c[0]);
     }
     allocs = keel::alloc::delta(before).allocs;
@@ -157,4 +162,19 @@ TEST(Tma, OneSolveOfAFullHistoryIsBounded) {
               s.range_m, s.speed_mps);
   CHECK(s.valid);
   CHECK(us < 20'000.0);  // wide headroom on a loaded 2-core host
+}
+
+// Waterfall rows are computed only for a reader; without one their schedule and error
+// stream advance identically, so the state hash is the same with a display attached or not
+// (a live run with DDS replays to the same state as a batch run).
+TEST(Tma, StateHashDoesNotDependOnAWaterfallReader) {
+  TmaRun without, with;
+  with.waterfall_reader = true;
+  without.run(5 * 60, [](double, const SensorsComponent&, const OwnShip&, const Contact&) {});
+  with.run(5 * 60, [](double, const SensorsComponent&, const OwnShip&, const Contact&) {});
+  LONGS_EQUAL(301, with.rows_read);  // the first tick, then one a second to 300 s, each read
+  LONGS_EQUAL(0, without.rows_read);
+  UNSIGNED_LONGLONGS_EQUAL(with.hash, without.hash);
+  LONGS_EQUAL(0, with.allocs);
+  LONGS_EQUAL(0, without.allocs);
 }
