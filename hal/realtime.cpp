@@ -25,9 +25,24 @@ std::string RealtimeResult::warning() const {
   return s;
 }
 
-RealtimeResult apply_realtime(const RealtimeConfig& cfg) {
+RealtimeResult lock_memory_early(const RealtimeConfig& cfg) {
   RealtimeResult r;
   if (cfg.lock_memory) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      r.memory_locked = true;
+    } else {
+      r.refused.push_back(std::string("mlockall: ") + errno_text(errno));
+    }
+  }
+  return r;
+}
+
+RealtimeResult apply_realtime(const RealtimeConfig& cfg, const RealtimeResult* locked) {
+  RealtimeResult r;
+  if (locked != nullptr) {
+    r.memory_locked = locked->memory_locked;
+    r.refused = locked->refused;
+  } else if (cfg.lock_memory) {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
       r.memory_locked = true;
     } else {

@@ -24,8 +24,17 @@ struct RealtimeResult {
   [[nodiscard]] std::string warning() const;
 };
 
-// Applies to the calling thread (call it on the kernel thread before freeze).
-RealtimeResult apply_realtime(const RealtimeConfig& cfg);
+// Applies to the calling thread (call it on the kernel thread before freeze). The memory
+// lock is the process's: when lock_memory_early() already took it (`locked`), it is not
+// taken again (a second mlockall walks every mapping again), only reported.
+RealtimeResult apply_realtime(const RealtimeConfig& cfg, const RealtimeResult* locked = nullptr);
+
+// mlockall(MCL_CURRENT | MCL_FUTURE) now, before the configure phase allocates: every later
+// mapping is then populated when it is made, in one pass, instead of one page fault per
+// page as the constructors first touch their tables (start-up). Locks what the run would
+// lock anyway (the lock covers the whole process either way). Result: memory_locked or the
+// refusal; pass it to apply_realtime.
+RealtimeResult lock_memory_early(const RealtimeConfig& cfg);
 
 // The stack size of every thread created after this call without its own attributes
 // (std::thread, Cyclone DDS's threads): glibc's default is RLIMIT_STACK, 8 MB, and under

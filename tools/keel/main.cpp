@@ -197,14 +197,14 @@ void print_progress(keel::app::Topology& topo, uint64_t total_ticks, bool final)
 }
 
 int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
-                 uint64_t progress_total_ticks = 0) {
+                 uint64_t progress_total_ticks = 0, const keel::hal::RealtimeResult* locked = nullptr) {
   const bool progress = progress_total_ticks > 0 && !o.quiet && isatty(STDERR_FILENO) != 0;
   topo.freeze();
   std::atomic<bool> rt_done{!realtime};
   std::thread kernel_thread([&] {
     keel::kernel::name_this_thread("keel-kernel");
     if (realtime) {
-      topo.realtime = keel::hal::apply_realtime(topo.config().realtime);
+      topo.realtime = keel::hal::apply_realtime(topo.config().realtime, locked);
       rt_done.store(true, std::memory_order_release);
     }
     topo.startup_ms = static_cast<double>(monotonic_ns() - g_main_entry_ns) / 1e6;
@@ -562,6 +562,11 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
       opt.max_sim_time_ns = static_cast<int64_t>(ticks) * static_cast<int64_t>(std::llround(1e9 / cfg.kernel.rate_hz));
     }
   }
+  // A live run locks its memory before the configure phase allocates (start-up: the tables
+  // are then populated as they are mapped, not faulted in page by page).
+  const bool realtime = mode == keel::app::Mode::kLive && !o.no_realtime;
+  std::optional<keel::hal::RealtimeResult> locked;
+  if (realtime) locked = keel::hal::lock_memory_early(cfg.realtime);
   auto topo = keel::app::Topology::build(cfg, opt, files, diag);
   if (!topo) {
     std::cerr << diag.text() << '\n';
@@ -587,8 +592,7 @@ int cmd_run(const CommonRun& o_in, keel::app::Mode mode) {
               << scenario->orders.size() << " orders, " << scenario->crew.claims.size() << " claims, "
               << scenario->crew.faults.size() << " faults, " << o.duration_s << " s on the real clock)\n";
   }
-  run_topology(*topo, o, mode == keel::app::Mode::kLive && !o.no_realtime,
-               mode == keel::app::Mode::kBatch ? opt.max_ticks : 0);
+  run_topology(*topo, o, realtime, mode == keel::app::Mode::kBatch ? opt.max_ticks : 0, locked ? &*locked : nullptr);
   std::string note;
   if (o.demo && mode == keel::app::Mode::kLive && !o.log_path.empty()) {
     note = "keel: input log " + o.log_path + "\nkeel: replay it with: keel replay " + o.log_path +
