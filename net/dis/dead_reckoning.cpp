@@ -123,12 +123,10 @@ DrCache make_cache(const DrState& s) noexcept {
   return c;
 }
 
-void dead_reckon(const DrState& s, const DrCache& c, double t, Vec3& pos, Mat3& r) noexcept {
-  const uint8_t a = s.algorithm;
-  const bool rot = dr_rotates(a), body = dr_body_axes(a);
-  DrCoeffs k{};
-  if (rot || body) k = coeffs(c.w_norm, t);
-  switch (a) {
+namespace {
+Vec3 position_from(const DrState& s, const DrCache& c, const DrCoeffs& k, double t) noexcept {
+  Vec3 pos;
+  switch (s.algorithm) {
     case 2:
     case 3: pos = s.p0_ecef_m + t * c.v; break;
     case 4:
@@ -142,6 +140,21 @@ void dead_reckon(const DrState& s, const DrCache& c, double t, Vec3& pos, Mat3& 
       break;
     default: pos = s.p0_ecef_m; break;
   }
+  return pos;
+}
+}  // namespace
+
+Vec3 dead_reckon_position(const DrState& s, const DrCache& c, double t) noexcept {
+  DrCoeffs k{};
+  if (dr_body_axes(s.algorithm)) k = coeffs(c.w_norm, t);
+  return position_from(s, c, k, t);
+}
+
+void dead_reckon(const DrState& s, const DrCache& c, double t, Vec3& pos, Mat3& r) noexcept {
+  const bool rot = dr_rotates(s.algorithm), body = dr_body_axes(s.algorithm);
+  DrCoeffs k{};
+  if (rot || body) k = coeffs(c.w_norm, t);
+  pos = position_from(s, c, k, t);
   if (rot) {
     r = s.r0_ecef_from_body + k.e1 * c.r0_w + k.e2 * c.r0_w2;
   } else {

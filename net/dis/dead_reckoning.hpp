@@ -62,6 +62,8 @@ struct DrCache {
 [[nodiscard]] DrCache make_cache(const DrState& s) noexcept;
 // Same results as dead_reckon() (to rounding), from the cache.
 void dead_reckon(const DrState& s, const DrCache& c, double t_s, Vec3& pos_ecef_m, Mat3& r_ecef_from_body) noexcept;
+// The position alone (the same bits as dead_reckon()'s pos_ecef_m, without the attitude).
+[[nodiscard]] Vec3 dead_reckon_position(const DrState& s, const DrCache& c, double t_s) noexcept;
 
 // Rotation angle (rad) between two attitudes: the IEEE 1278.1-2012 E.7.5 orientation test.
 [[nodiscard]] double rotation_angle(const Mat3& a, const Mat3& b) noexcept;

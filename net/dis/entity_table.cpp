@@ -2,6 +2,8 @@
 #include "net/dis/entity_table.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <stdexcept>
 
 namespace keel::net::dis {
@@ -37,6 +39,8 @@ EntityTable::EntityTable(size_t capacity, int64_t timeout_ns, const dynamics::Ne
     v->assign(capacity, 0.0);
   }
   t_upd_.assign(capacity, 0);
+  t_upd_d_.assign(capacity, 0.0);
+  dt_wide_.assign(capacity, 0.0);
   alg_.assign(capacity, 0);
   size_t slots = 1;
   while (slots < 2 * capacity) slots <<= 1;
@@ -91,6 +95,7 @@ void EntityTable::move_hot(size_t to, size_t from) noexcept {
     (*v)[to] = (*v)[from];
   }
   t_upd_[to] = t_upd_[from];
+  t_upd_d_[to] = t_upd_d_[from];
   alg_[to] = alg_[from];
 }
 
@@ -110,15 +115,17 @@ void EntityTable::set_hot(size_t i) noexcept {
   ay_[i] = accel ? e.dr_cache.a.y() : 0.0;
   az_[i] = accel ? e.dr_cache.a.z() : 0.0;
   t_upd_[i] = e.t_update_ns;
+  t_upd_d_[i] = static_cast<double>(e.t_update_ns);
+  oldest_upd_ns_ = std::min(oldest_upd_ns_, e.t_update_ns);
+  wide_times_ = wide_times_ || e.t_update_ns >= kExactNs || e.t_update_ns <= -kExactNs;
+  body_seen_ = body_seen_ || (a >= 6 && a <= 9);
   alg_[i] = a;
 }
 
 void EntityTable::dead_reckon_one(size_t i, int64_t t_ns) noexcept {
   const RemoteEntity& e = entities_[i];
   const double t = static_cast<double>(t_ns - e.t_update_ns) * 1e-9;
-  Vec3 pos;
-  Mat3 r;
-  dead_reckon(e.dr, e.dr_cache, t, pos, r);
+  const Vec3 pos = dead_reckon_position(e.dr, e.dr_cache, t);
   const Vec3 ned = origin_.ned_from_ecef(pos);
   px_[i] = pos.x();
   py_[i] = pos.y();
@@ -216,35 +223,27 @@ Status EntityTable::update(const EntityState& es, int64_t t_ns) noexcept {
   return Status::kOk;
 }
 
-void EntityTable::step(int64_t t_ns) noexcept {
-  step_ns_ = t_ns;
-  ++steps_;
-  // Timeouts first (over the update times alone), in index order as before.
-  size_t i = 0;
-  while (i < count_) {
-    if (t_ns - t_upd_[i] > timeout_ns_) {
-      kernel::StateHasher h(digest_);
-      h.u64(2);
-      h.u64(key(entities_[i].id));
-      h.i64(t_ns);
-      digest_ = h.digest();
-      ++timed_out_;
-      remove_at(i);  // the last entity moves to i: look at i again
-      continue;
-    }
-    ++i;
-  }
-  const size_t n = count_;
-  const int64_t* tu = t_upd_.data();
-  // P = (P0 + t V) + (t^2/2) A, then NED = R (P - O): the same operations, in the same order,
-  // as dead_reckon() and NedOrigin::ned_from_ecef() (so the same bits), over plain arrays.
-  const double *p0x = p0x_.data(), *p0y = p0y_.data(), *p0z = p0z_.data();
-  const double *vx = vx_.data(), *vy = vy_.data(), *vz = vz_.data();
-  const double *ax = ax_.data(), *ay = ay_.data(), *az = az_.data();
-  double *px = px_.data(), *py = py_.data(), *pz = pz_.data();
-  double *nx = nx_.data(), *ny = ny_.data(), *nz = nz_.data();
+namespace {
+
+// EntityTable::step's loop: t = (td - tu) 1e-9, P = (P0 + t V) + (t^2/2) A, then NED = R (P - O), the same
+// operations in the same order as dead_reckon() and NedOrigin::ned_from_ecef() (so the same
+// bits: the bit-identity test pins it), over plain arrays of doubles. The arrays are
+// restrict parameters (GCC proves independence from those, not from restrict copies of
+// members) and the rotation and origin are values: nothing is reloaded per entity and the
+// loop vectorises. -O2's vectoriser ("very cheap" cost model) refuses a loop whose trip
+// count may leave a remainder; this one is element-wise IEEE arithmetic (the same bits per
+// lane; no fused multiply-add on the baseline x86-64 target), so it gets the dynamic model.
+__attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic"))) void world_axes_pass(
+    size_t n, double td, const double* __restrict tu, const double* __restrict p0x, const double* __restrict p0y,
+    const double* __restrict p0z, const double* __restrict vx, const double* __restrict vy,
+    const double* __restrict vz, const double* __restrict ax, const double* __restrict ay,
+    const double* __restrict az, double* __restrict px, double* __restrict py, double* __restrict pz,
+    double* __restrict nx, double* __restrict ny, double* __restrict nz, const std::array<double, 9> r, double ox,
+    double oy, double oz) noexcept {
+  const double r00 = r[0], r01 = r[1], r02 = r[2], r10 = r[3], r11 = r[4], r12 = r[5];
+  const double r20 = r[6], r21 = r[7], r22 = r[8];
   for (size_t k = 0; k < n; ++k) {
-    const double t = static_cast<double>(t_ns - tu[k]) * 1e-9;
+    const double t = (td - tu[k]) * 1e-9;
     const double hh = 0.5 * t * t;
     const double x = p0x[k] + t * vx[k] + hh * ax[k];
     const double y = p0y[k] + t * vy[k] + hh * ay[k];
@@ -252,21 +251,77 @@ void EntityTable::step(int64_t t_ns) noexcept {
     px[k] = x;
     py[k] = y;
     pz[k] = z;
-    const Vec3 ned = origin_.ned_from_ecef(Vec3(x, y, z));  // Eigen's own order of the 3x3 product
-    nx[k] = ned.x();
-    ny[k] = ned.y();
-    nz[k] = ned.z();
+    // Eigen's order of the 3x3 product: rows 0 and 1 as one packet, (r0 dx + r1 dy) + r2 dz;
+    // row 2 a scalar redux that splits in halves, r0 dx + (r1 dy + r2 dz).
+    const double dx = x - ox, dy = y - oy, dz = z - oz;
+    nx[k] = r00 * dx + r01 * dy + r02 * dz;
+    ny[k] = r10 * dx + r11 * dy + r12 * dz;
+    nz[k] = r20 * dx + (r21 * dy + r22 * dz);
   }
-  // Body-axes algorithms (6-9): the full formulas over what the loop above gave them.
+}
+
+}  // namespace
+
+void EntityTable::step(int64_t t_ns) noexcept {
+  step_ns_ = t_ns;
+  ++steps_;
+  // Timeouts, in index order, only when one is possible: oldest_upd_ns_ is a lower bound of
+  // every update time (an update only makes an entity younger), made exact by each scan.
+  if (count_ > 0 && t_ns - oldest_upd_ns_ > timeout_ns_) {
+    size_t i = 0;
+    while (i < count_) {
+      if (t_ns - t_upd_[i] > timeout_ns_) {
+        kernel::StateHasher h(digest_);
+        h.u64(2);
+        h.u64(key(entities_[i].id));
+        h.i64(t_ns);
+        digest_ = h.digest();
+        ++timed_out_;
+        remove_at(i);  // the last entity moves to i: look at i again
+        continue;
+      }
+      ++i;
+    }
+    oldest_upd_ns_ = std::numeric_limits<int64_t>::max();
+    for (size_t k = 0; k < count_; ++k) oldest_upd_ns_ = std::min(oldest_upd_ns_, t_upd_[k]);
+  }
+  const size_t n = count_;
+  // t = double(t_ns - t_update) * 1e-9 per entity. With every time below 2^53 ns (104 days)
+  // double(t_ns) - double(t_update) is that same double exactly (integers below 2^53 are
+  // exact, and so is their difference), and needs no integer conversion per entity, so it
+  // vectorises. Beyond that (never in practice), the exact conversion into a scratch array
+  // as minus the difference: 0 - (-d) is d, bit for bit.
+  const double* tu = t_upd_d_.data();
+  double td = static_cast<double>(t_ns);
+  if (wide_times_ || t_ns >= kExactNs || t_ns <= -kExactNs) {
+    for (size_t k = 0; k < n; ++k) dt_wide_[k] = -static_cast<double>(t_ns - t_upd_[k]);
+    tu = dt_wide_.data();
+    td = 0.0;
+  }
+  const Mat3& rm = origin_.r_ned_from_ecef();
+  world_axes_pass(n, td, tu, p0x_.data(), p0y_.data(), p0z_.data(), vx_.data(), vy_.data(), vz_.data(), ax_.data(),
+                  ay_.data(), az_.data(), px_.data(), py_.data(), pz_.data(), nx_.data(), ny_.data(), nz_.data(),
+                  {rm(0, 0), rm(0, 1), rm(0, 2), rm(1, 0), rm(1, 1), rm(1, 2), rm(2, 0), rm(2, 1), rm(2, 2)},
+                  origin_.origin_ecef_m().x(), origin_.origin_ecef_m().y(), origin_.origin_ecef_m().z());
+  // Body-axes algorithms (6-9), when there may be any (body_seen_: one was taken in since a
+  // pass last found none): the full formulas over what the loop above gave them (the
+  // position only: the attitude is computed when asked for).
+  if (!body_seen_) return;
+  size_t body = 0;
   const uint8_t* alg = alg_.data();
   for (size_t k = 0; k < n; ++k) {
-    if (alg[k] >= 6 && alg[k] <= 9) dead_reckon_one(k, t_ns);
+    if (alg[k] >= 6 && alg[k] <= 9) {
+      dead_reckon_one(k, t_ns);
+      ++body;
+    }
   }
+  body_seen_ = body > 0;
 }
 
 void EntityTable::clear() noexcept {
   for (uint32_t& s : index_) s = kEmpty;
   count_ = 0;
+  oldest_upd_ns_ = std::numeric_limits<int64_t>::max();
   kernel::StateHasher h(digest_);
   h.u64(3);
   digest_ = h.digest();

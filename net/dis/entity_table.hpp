@@ -31,6 +31,7 @@
 #include <cstddef>
 #include <climits>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "dynamics/frames.hpp"
@@ -118,6 +119,12 @@ class EntityTable {
   std::vector<double> p0x_, p0y_, p0z_, vx_, vy_, vz_, ax_, ay_, az_;  // world-axes terms (0 if unused)
   std::vector<double> px_, py_, pz_, nx_, ny_, nz_;              // out: ECEF and NED positions
   std::vector<uint8_t> alg_;                                     // entities_[i].dr.algorithm
+  std::vector<double> t_upd_d_;  // t_upd_ as doubles (exact below kExactNs)
+  std::vector<double> dt_wide_;  // step()'s scratch when a time is not exact as a double
+  static constexpr int64_t kExactNs = int64_t{1} << 53;
+  int64_t oldest_upd_ns_ = std::numeric_limits<int64_t>::max();  // <= every t_upd_ (timeouts)
+  bool wide_times_ = false;  // an update time at or beyond kExactNs was taken in (sticky)
+  bool body_seen_ = false;   // a body-axes entity was taken in since step() last found none
   int64_t step_ns_ = INT64_MIN;                                  // the last step()'s time
   uint64_t steps_ = 0;                                           // step() calls so far
   std::vector<uint32_t> index_;         // open addressing, linear probing -> entity index

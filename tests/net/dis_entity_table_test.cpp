@@ -127,8 +127,17 @@ TEST(DisEntityTable, UpdateAndStepNeverAllocate) {
 // The table's structure-of-arrays step gives the same bits as the full formulas
 // (dead_reckon() with its cache, then NedOrigin::ned_from_ecef()) for every algorithm 0..9
 // and an unknown one, through updates, steps and a removal that moves entities.
-TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
-  EntityTable t(10'000, 30 * kS, kOrigin);
+// `base`: the time of the first update (the step's per-entity time is computed from doubles
+// below 2^53 ns and by an exact integer conversion beyond); `timeout_ns` short enough
+// removes entities (the last one moves into the hole) part way through.
+struct BitIdentity {
+  size_t compared = 0, differ = 0;
+};
+static BitIdentity step_against_full_formulas(int64_t base, int64_t timeout_ns) {
+  BitIdentity res;
+  size_t& compared = res.compared;
+  size_t& differ = res.differ;
+  EntityTable t(10'000, timeout_ns, kOrigin);
   auto make = [](uint16_t ent, uint8_t alg) {
     EntityState p = es(1, 1, ent);
     p.dr.algorithm = alg;
@@ -140,11 +149,10 @@ TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
   };
   uint16_t ent = 1;
   for (int rep = 0; rep < 3; ++rep) {
-    for (uint8_t alg = 0; alg <= 10; ++alg) (void)t.update(make(ent++, alg), 0);
+    for (uint8_t alg = 0; alg <= 10; ++alg) (void)t.update(make(ent++, alg), base);
   }
-  (void)t.update(make(3, 4), kS / 2);  // a refresh at another time
-  size_t compared = 0, differ = 0;
-  for (int64_t now = kS / 50; now <= 5 * kS; now += kS / 3) {
+  (void)t.update(make(3, 4), base + kS / 2);  // a refresh at another time
+  for (int64_t now = base + kS / 50; now <= base + 5 * kS; now += kS / 3) {
     t.step(now);
     if (now > 2 * kS) (void)t.update(make(40, 8), now);  // an update between steps
     for (size_t i = 0; i < t.size(); ++i) {
@@ -173,6 +181,24 @@ TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
       }
     }
   }
-  CHECK(compared > 300);
-  LONGS_EQUAL(0, differ);
+  return res;
+}
+
+TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
+  const BitIdentity r = step_against_full_formulas(0, 30 * kS);
+  CHECK(r.compared > 300);
+  LONGS_EQUAL(0, r.differ);
+}
+
+TEST(DisEntityTable, StepIsBitIdenticalWithLargeTimesAndRemovals) {
+  // Just below 2^53 ns (the double path, exact), beyond it (the integer conversion), and a
+  // timeout that removes the entities not refreshed after 3 s.
+  for (const int64_t base : {(int64_t{1} << 53) - 10 * kS, (int64_t{1} << 53) + 12'345, int64_t{-7} * kS}) {
+    const BitIdentity r = step_against_full_formulas(base, 30 * kS);
+    CHECK(r.compared > 300);
+    LONGS_EQUAL(0, r.differ);
+  }
+  const BitIdentity r = step_against_full_formulas(0, 3 * kS);
+  CHECK(r.compared > 200);
+  LONGS_EQUAL(0, r.differ);
 }
