@@ -26,10 +26,18 @@ class SeqlockCell {
   static constexpr size_t kWords = (sizeof(T) + 7) / 8;
   using Raw = std::array<uint64_t, kWords>;
 
+  // Word by word straight from the object (no intermediate copy of the whole payload: the
+  // master state is a few kilobytes, stored every tick); the last word zero-padded.
   void store(const T& v) noexcept {
-    Raw raw{};
-    std::memcpy(raw.data(), &v, sizeof(T));
-    for (size_t i = 0; i < kWords; ++i) words_[i].store(raw[i], std::memory_order_relaxed);
+    const auto* p = reinterpret_cast<const unsigned char*>(&v);
+    for (size_t i = 0; i + 1 < kWords; ++i) {
+      uint64_t w;
+      std::memcpy(&w, p + 8 * i, 8);
+      words_[i].store(w, std::memory_order_relaxed);
+    }
+    uint64_t last = 0;
+    std::memcpy(&last, p + 8 * (kWords - 1), sizeof(T) - 8 * (kWords - 1));
+    words_[kWords - 1].store(last, std::memory_order_relaxed);
   }
   // The words as they are now (possibly torn: the caller's sequence check decides).
   void load(Raw& raw) const noexcept {

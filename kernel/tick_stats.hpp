@@ -36,10 +36,11 @@ struct TickStats {
   int64_t max_tick_ns = 0;     // worst execution time of a whole tick (the kernel's clock)
   // CPU time (thread CPU clock: the work done, without preemption; steal still counts) is
   // read on one tick in kCpuSampleEvery only: the clock has no vDSO path (a system call
-  // of about 1.4 us on a VM), so reading it twice a tick cost more than an RK4 step. The
-  // sampled tick's CPU window lies inside its wall window, so on a real clock
-  // max_tick_cpu_ns <= max_tick_ns.
-  static constexpr uint64_t kCpuSampleEvery = 32;
+  // of about 1.4 us on a VM), so reading it twice a tick cost more than an RK4 step; a
+  // sampled tick reads it 7 times (the phases), ~10 us, so one in 32 was still 7% of a
+  // batch tick, one in 64 is 3%. The sampled tick's CPU window lies inside its wall window,
+  // so on a real clock max_tick_cpu_ns <= max_tick_ns.
+  static constexpr uint64_t kCpuSampleEvery = 64;
   int64_t max_tick_cpu_ns = 0; // worst CPU time of the sampled ticks
   uint64_t cpu_samples = 0;    // ticks whose CPU time was read
   int64_t cpu_sampled_total_ns = 0;

@@ -91,7 +91,7 @@ ms=$(( ($(date +%s%N) - start) / 1000000 ))
 check "batch 60 s runs faster than real time (${ms} ms)" test $rc -eq 0 -a $ms -lt 30000
 check "batch ran 3000 ticks" test "$(json 'd["ticks"]' <"$tmp/batch")" -eq 3000
 check "batch: the realtime object is present (not requested) and CPU per phase is reported" \
-  test "$(json 'd["realtime"]["requested"] is False and d["phase_cpu"]["step"]["mean_us"] > 0 and d["cpu_sampled_ticks"] == 94' <"$tmp/batch")" = True
+  test "$(json 'd["realtime"]["requested"] is False and d["phase_cpu"]["step"]["mean_us"] > 0 and d["cpu_sampled_ticks"] == 47' <"$tmp/batch")" = True
 check "run: resident memory and start-up time in the summary ($(json 'd["rss_mb"], d["startup_ms"]' <"$tmp/out"))" \
   test "$(json 'd["rss_mb"] > 0 and d["peak_rss_mb"] >= d["rss_mb"] and d["startup_ms"] > 0' <"$tmp/out")" = True
 

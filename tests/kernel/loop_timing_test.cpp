@@ -232,20 +232,20 @@ constexpr uint64_t kEvery = TickStats::kCpuSampleEvery;
 
 // max_tick_cpu_ns is the work of the worst sampled tick on the thread's CPU clock, measured
 // even when the kernel's clock is simulated (and so reports no execution time at all); the
-// CPU clock is read on one tick in kCpuSampleEvery only (ticks 0, 32, ...), per phase too.
+// CPU clock is read on one tick in kCpuSampleEvery only (ticks 0, 64, ...), per phase too.
 TEST(KernelLoop, WorstTickCpuTimeIsTheSampledThreadsWorkNotTheKernelClock) {
   Run r(50.0, kEvery + 5);
-  CpuBurner burner(2, kEvery, 3 * kMs);  // tick 2 is not sampled, tick 32 is
+  CpuBurner burner(2, kEvery, 3 * kMs);  // tick 2 is not sampled, tick kEvery is
   r.k->add_component(&burner);
   r.go();
   const TickStats& s = r.k->stats();
   CHECK_EQUAL(0, s.max_tick_ns);
-  LONGS_EQUAL(2, s.cpu_samples);  // ticks 0 and 32
+  LONGS_EQUAL(2, s.cpu_samples);  // ticks 0 and kEvery
   CHECK(s.max_tick_cpu_ns >= 3 * kMs);
   CHECK(s.max_tick_cpu_ns < 1'000 * kMs);
   const PhaseTime& step = s.phase_cpu[static_cast<size_t>(Phase::kStep)];
   CHECK(step.max_ns >= 3 * kMs);
-  CHECK(step.total_ns < 2 * step.max_ns);  // only tick 32's burn was sampled, not tick 2's
+  CHECK(step.total_ns < 2 * step.max_ns);  // only tick kEvery's burn was sampled, not tick 2's
   CHECK(s.cpu_sampled_total_ns >= step.total_ns);
   CHECK(r.k->run_cpu_ns() >= 6 * kMs);  // run() counts every tick's CPU: both burns
 }

@@ -138,8 +138,11 @@ TEST(Mailbox, GenerationCountsWritesAndZeroMeansNeverWritten) {
 
 TEST(Mailbox, ReaderRacingTheWriterNeverSeesATornValue) {
   static Mailbox<Sample> m;
-  std::atomic<bool> done{false};
+  std::atomic<bool> done{false}, started{false};
   std::thread writer([&] {
+    // Not before the reader is in its loop: on a loaded host the reader could otherwise be
+    // preempted for the writer's whole run and never race it at all.
+    while (!started.load(std::memory_order_acquire)) std::this_thread::yield();
     Sample s{};
     for (uint64_t i = 1; i <= kStress; ++i) {
       s.fill(i);
@@ -149,14 +152,15 @@ TEST(Mailbox, ReaderRacingTheWriterNeverSeesATornValue) {
   });
   uint64_t reads = 0, torn = 0, stale = 0, last_gen = 0;
   Sample s{};
-  while (!done.load(std::memory_order_acquire)) {
+  started.store(true, std::memory_order_release);
+  do {
     const uint64_t g = m.read(s);
     if (g == 0) continue;
     ++reads;
     if (!s.whole() || s.seq != g) ++torn;
     if (g < last_gen) ++stale;
     last_gen = g;
-  }
+  } while (!done.load(std::memory_order_acquire));
   writer.join();
   CHECK_EQUAL(kStress, m.read(s));
   CHECK_EQUAL(kStress, s.seq);
