@@ -185,19 +185,26 @@ def main():
             1e9 / cmac if cmac else None, (1e9 / cmac) / fps if cmac and fps else None,
             note="ratio: CMACs per second / frames ingested per second (>= 1: the MAC is part of the cost)")
 
-    # --- batch: simulated seconds per CPU second, SSN at 10 Hz (3 runs, median) ---------------
-    sim_s = 3600
+    # --- batch: simulated seconds per CPU second, SSN at 10 Hz (5 runs, median) ---------------
+    # The whole process's CPU (user + system: start-up included, as a user's batch pays it)
+    # over 10 simulated hours, long enough that start-up is a few per cent and the figure is
+    # the run's; the kernel thread's own CPU per tick and start-up are in the note.
+    sim_s = 36000
     runs = []
-    for _ in range(3):
+    for _ in range(5):
         cpu, wall, out = cpu_of([os.path.join(bin_dir, "keel"), "batch", "--rate", "10", "--duration", str(sim_s),
                                  "--quiet"])
-        runs.append((cpu, wall))
+        summ = json.loads(out.strip().splitlines()[-1]) if out.strip() else {}
+        runs.append((cpu, wall, summ.get("kernel_cpu_per_tick_us"), summ.get("startup_ms")))
     cpu = median([r[0] for r in runs])
     step = ns("BM_DynamicsSsnRk4Step")
     ceiling = 1e9 / (10 * step) if step else None  # the RTF the dynamics alone would allow
+    per_tick = median([r[2] for r in runs if r[2] is not None])
     put("batch_rtf", sim_s / cpu, "simulated s per CPU s", "dynamics alone (1 / (10 Hz x RK4 step))", ceiling,
         ceiling / (sim_s / cpu) if ceiling else None, ">= 20000",
-        note=f"median of 3 runs of {sim_s} s; wall {median([r[1] for r in runs]):.2f} s")
+        note=f"median of 5 runs of {sim_s} s (process CPU, start-up included; spread "
+             f"{min(r[0] for r in runs):.3f}-{max(r[0] for r in runs):.3f} s); wall {median([r[1] for r in runs]):.2f} s; "
+             f"kernel thread {per_tick} us CPU per tick; start-up {median([r[3] or 0 for r in runs])} ms")
 
     # --- live: keel run (DDS and DIS on, the default) beside cyclictest, 50 Hz and 1 kHz -------
     live50 = live_pair(bin_dir, 50, seconds)
