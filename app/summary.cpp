@@ -415,6 +415,11 @@ std::string summary_json(Topology& topo) {
   j["mean_lateness_us"] = k.ticks() ? std::round(static_cast<double>(k.stats().lateness_total_ns) /
                                                  static_cast<double>(k.ticks()) / 10.0) / 100.0
                                     : 0.0;
+  // Percentiles beside cyclictest's (whole microseconds; 6 % bins above 32 us).
+  j["lateness_us"] = {{"p50", k.stats().lateness_quantile_us(0.50)},
+                      {"p99", k.stats().lateness_quantile_us(0.99)},
+                      {"p999", k.stats().lateness_quantile_us(0.999)},
+                      {"max", k.stats().max_lateness_ns / 1000}};
   j["max_tick_us"] = k.stats().max_tick_ns / 1000;
   j["max_tick_cpu_us"] = k.stats().max_tick_cpu_ns / 1000;
   j["allocs_after_freeze"] = k.allocs_after_freeze().allocs;
@@ -646,7 +651,8 @@ std::string summary_json(Topology& topo) {
                       {"dropped_share", p.dropped_share},
                       {"dropped_ring", p.dropped_ring},
                       {"pending", p.pending},
-                      {"max_latency_ms", static_cast<double>(p.max_latency_ns) * 1e-6}});
+                      {"max_latency_ms", static_cast<double>(p.max_latency_ns) * 1e-6},
+                      {"max_gap_ms", static_cast<double>(p.max_gap_ns) * 1e-6}});
     }
     d["control_by_publisher"] = pubs;
     d["remote_disposed"] = s.remote_disposed;
