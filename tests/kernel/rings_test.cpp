@@ -160,8 +160,11 @@ TEST(Mailbox, ReaderRacingTheWriterNeverSeesATornValue) {
     if (!s.whole() || s.seq != g) ++torn;
     if (g < last_gen) ++stale;
     last_gen = g;
-  } while (!done.load(std::memory_order_acquire));
+    // Until the last write is seen (not until `done`: a reader preempted between a read of
+    // generation 0 and the check would otherwise see no write at all on a loaded host).
+  } while (last_gen < kStress);
   writer.join();
+  CHECK(done.load(std::memory_order_acquire));
   CHECK_EQUAL(kStress, m.read(s));
   CHECK_EQUAL(kStress, s.seq);
   CHECK(reads > 0);
