@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -201,6 +203,10 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   const bool progress = progress_total_ticks > 0 && !o.quiet && isatty(STDERR_FILENO) != 0;
   topo.freeze();
   std::atomic<bool> rt_done{!realtime};
+  // The main thread waits for the kernel thread's end (prompt shutdown) or its next poll.
+  std::mutex end_mu;
+  std::condition_variable end_cv;
+  bool ended = false;
   std::thread kernel_thread([&] {
     keel::kernel::name_this_thread("keel-kernel");
     if (realtime) {
@@ -209,6 +215,11 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
     }
     topo.startup_ms = static_cast<double>(monotonic_ns() - g_main_entry_ns) / 1e6;
     topo.run(g_stop);
+    {
+      const std::lock_guard<std::mutex> lk(end_mu);
+      ended = true;
+    }
+    end_cv.notify_all();
   });
   keel::app::StatusPrinter printer(topo.kernel(), o.quiet || progress, &topo.io_alarms());
   bool warned = false;
@@ -222,9 +233,15 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
       if (*st.say) std::fprintf(stderr, "keel: demo t=%5.1fs %s\n", st.t_s, st.say);
     }
   };
+  // Wake often enough to print once a second and to drain events promptly: 200 ms (5
+  // wake-ups a second: an idle boat's CPU is measured against cyclictest's), 50 ms for the
+  // demo's narration and the progress bar; at once when the kernel thread ends.
+  const auto poll_period = std::chrono::milliseconds(o.demo || progress ? 50 : 200);
   for (;;) {
-    // Wake often enough to print once a second and to drain events promptly.
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    {
+      std::unique_lock<std::mutex> lk(end_mu);
+      end_cv.wait_for(lk, poll_period, [&] { return ended; });
+    }
     if (realtime && !warned && rt_done.load(std::memory_order_acquire)) {
       if (auto w = topo.realtime->warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
       warned = true;
