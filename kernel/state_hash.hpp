@@ -14,6 +14,14 @@
 
 namespace keel::kernel {
 
+// p^0 .. p^8 mod 2^64.
+constexpr std::array<uint64_t, 9> fnv_prime_powers(uint64_t p) noexcept {
+  std::array<uint64_t, 9> r{};
+  r[0] = 1;
+  for (size_t i = 1; i < r.size(); ++i) r[i] = r[i - 1] * p;
+  return r;
+}
+
 class StateHasher {
  public:
   static constexpr uint64_t kOffset = 0xcbf29ce484222325ULL;
@@ -54,9 +62,7 @@ class StateHasher {
   void value(T v) noexcept {
     if constexpr (std::is_floating_point_v<T>) {
       f64(static_cast<double>(v));
-    } else if constexpr (std::is_enum_v<T>) {
-      u64(static_cast<uint64_t>(v));
-    } else if constexpr (std::is_signed_v<T>) {
+    } else if constexpr (std::is_signed_v<T>) {  // false for enums: they take u64
       i64(static_cast<int64_t>(v));
     } else {
       u64(static_cast<uint64_t>(v));
@@ -69,12 +75,7 @@ class StateHasher {
   [[nodiscard]] uint64_t digest() const noexcept { return h_; }
 
  private:
-  static constexpr std::array<uint64_t, 9> kPow = [] {
-    std::array<uint64_t, 9> p{};
-    p[0] = 1;
-    for (size_t i = 1; i < p.size(); ++i) p[i] = p[i - 1] * kPrime;
-    return p;
-  }();
+  static constexpr std::array<uint64_t, 9> kPow = fnv_prime_powers(kPrime);  // kPrime^k mod 2^64
   uint64_t h_;
 };
 

@@ -1,6 +1,7 @@
 // Remote entity table: insert/refresh/timeout, capacity, ordering, index integrity under
 // churn (against std::map), dead reckoning on step, and no allocation in the run phase.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -130,6 +131,12 @@ TEST(DisEntityTable, UpdateAndStepNeverAllocate) {
 // `base`: the time of the first update (the step's per-entity time is computed from doubles
 // below 2^53 ns and by an exact integer conversion beyond); `timeout_ns` short enough
 // removes entities (the last one moves into the hole) part way through.
+static bool same_bits(const double* a, const double* b, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    if (std::bit_cast<uint64_t>(a[i]) != std::bit_cast<uint64_t>(b[i])) return false;
+  }
+  return true;
+}
 struct BitIdentity {
   size_t compared = 0, differ = 0;
 };
@@ -168,14 +175,13 @@ static BitIdentity step_against_full_formulas(int64_t base, int64_t timeout_ns) 
       const Vec3 gp = t.pos_ecef(i), gn = t.pos_ned(i);
       const Mat3 gr = t.r_ecef_from_body(e);
       ++compared;
-      if (std::memcmp(gp.data(), pos.data(), sizeof(double) * 3) != 0 ||
-          std::memcmp(gn.data(), ned.data(), sizeof(double) * 3) != 0 ||
-          std::memcmp(gr.data(), r.data(), sizeof(double) * 9) != 0) {
+      const bool dp = !same_bits(gp.data(), pos.data(), 3), dn = !same_bits(gn.data(), ned.data(), 3),
+                 dr = !same_bits(gr.data(), r.data(), 9);
+      if (dp || dn || dr) {
         if (++differ <= 5) {
           std::printf("entity %u algorithm %u at %lld ns: [%d %d %d] ecef %.17g %.17g %.17g vs %.17g %.17g %.17g, ned %.17g vs %.17g\n",
                       e.id.entity, e.dr.algorithm, static_cast<long long>(now),
-                      std::memcmp(gp.data(), pos.data(), 24) != 0, std::memcmp(gn.data(), ned.data(), 24) != 0,
-                      std::memcmp(gr.data(), r.data(), 72) != 0, gp.x(), gp.y(), gp.z(), pos.x(),
+                      dp, dn, dr, gp.x(), gp.y(), gp.z(), pos.x(),
                       pos.y(), pos.z(), gn.x(), ned.x());
         }
       }
