@@ -159,7 +159,7 @@ def main():
 
     # --- Google Benchmark cases and their floors (CPU time, medians of 5) ---------------------
     g = gbench(bin_dir, "BM_Floor|BM_DynamicsSsnRk4Step$|BM_DisEntityState|BM_DisDeadReckon10kEntitiesPerTick/4|"
-                        "BM_CanDecodeAuthPerFrame|BM_Weapons32InFlightTick")
+                        "BM_CanDecodeAuthPerFrame|BM_Weapons32InFlightTick|BM_DdsEmitPaced/1|BM_DdsFloorRingCopyPerTick")
     def ns(name):
         return g[name]["cpu_ns"] if name in g else None
     swap = ns("BM_FloorByteSwapCopy144")
@@ -177,6 +177,15 @@ def main():
     put("weapons_32_in_flight_tick_us", v / 1e3 if v else None, "us CPU per tick", "the 50 Hz tick budget (20 ms)",
         20000.0, (v / 1e3) / 20000.0 if v else None, "<= 0.05",
         note=f"one weapons step with 32 weapons in flight against 16 contacts; allocs per tick {allocs}")
+    # The kernel thread's share of DDS per tick (issue 16 item 4): Bridge::emit at a tick's pace
+    # (dds-pub asleep), 1,000 remotes, on the thread CPU clock (manual time: real_time here).
+    emit = next((b for n, b in g.items() if n.startswith("BM_DdsEmitPaced/1")), None)
+    ring = next((b for n, b in g.items() if n.startswith("BM_DdsFloorRingCopyPerTick")), None)
+    if emit and ring:
+        e_us, r_us = emit["real_time"] / 1e3, ring["real_time"] / 1e3  # manual time is in ns
+        put("dds_emit_kernel_us", e_us, "us kernel-thread CPU per tick (VehicleState + 64 remotes)",
+            "copying the same samples into rings", r_us, e_us / r_us, "<= 1.5",
+            note=f"wakes of dds-pub per tick {emit.get('wakes_per_tick')}; both include two thread CPU clock reads")
     can = g.get("BM_CanDecodeAuthPerFrame/iterations:2000") or next(
         (b for n, b in g.items() if n.startswith("BM_CanDecodeAuthPerFrame")), None)
     cmac = ns("BM_FloorAesCmac16")
@@ -258,10 +267,13 @@ def main():
     m = re.search(r"ratio keel one-way p50 / ddsperf one-way p50: ([0-9.]+)", p.stdout)
     m1 = re.search(r"keel VehicleState one-way \(emit -> take\)\s+([0-9.]+)", p.stdout)
     m2 = re.search(r"ddsperf ping/pong round trip \(baseline\)\s+([0-9.]+)", p.stdout)
+    m3 = re.search(r"ddsperf ping/pong round trip, listener\s+([0-9.]+)", p.stdout)
     if m and m1 and m2:
         put("dds_latency_ratio_vs_ddsperf", float(m.group(1)), "x",
-            "ddsperf ping/pong one-way (round trip / 2), same payload and rate", float(m2.group(1)) / 2,
-            float(m.group(1)), "<= 1.5", note=f"keel one-way p50 {m1.group(1)} us")
+            "ddsperf ping/pong one-way (round trip / 2) in waitset mode, same payload and rate", float(m2.group(1)) / 2,
+            float(m.group(1)), "<= 1.5",
+            note=f"keel one-way p50 {m1.group(1)} us (one hop more than ddsperf waitset: kernel thread -> dds-pub)"
+                 + (f"; ddsperf listener one-way {float(m3.group(1)) / 2:.1f} us" if m3 else ""))
     else:
         put("dds_latency_ratio_vs_ddsperf", None, "x", "ddsperf", None, None, "<= 1.5",
             note="dds_bench.sh gave no figures: " + p.stdout[-200:].replace("\n", " "))
