@@ -42,4 +42,32 @@ LatencyResult receive_vehicle_state_latency(uint32_t domain_id, uint64_t count, 
   return res;
 }
 
+uint64_t publish_vehicle_state_raw(uint32_t domain_id, double rate_hz, double duration_s, std::string& error) {
+  auto pp = Participant::create(domain_id, error);
+  if (!pp) return 0;
+  const dds_entity_t writer = pp->writer(Topic::kVehicleState, error);
+  if (writer == 0) return 0;
+  const auto period_ns = static_cast<int64_t>(1e9 / rate_hz);
+  const auto n = static_cast<uint64_t>(duration_s * rate_hz);
+  VehicleStateMsg m{};
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  uint64_t written = 0;
+  for (uint64_t i = 0; i < n; ++i) {
+    next.tv_nsec += period_ns;
+    while (next.tv_nsec >= 1'000'000'000) {
+      next.tv_nsec -= 1'000'000'000;
+      ++next.tv_sec;
+    }
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) != 0) {
+    }
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    m.t_sample_ns = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+    m.tick = i;
+    if (dds_write(writer, &m) == DDS_RETCODE_OK) ++written;
+  }
+  return written;
+}
+
 }  // namespace keel::net::dds

@@ -22,4 +22,10 @@ struct LatencyResult {
 // Receives `count` VehicleState samples (or until timeout_s) and returns their latencies.
 LatencyResult receive_vehicle_state_latency(uint32_t domain_id, uint64_t count, double timeout_s);
 
+// The Cyclone-only floor of the same stream: one thread writes VehicleState with Keel's
+// writer (same type, same QoS) at `rate_hz` for `duration_s`, stamping t_sample_ns with
+// CLOCK_MONOTONIC just before each dds_write; no kernel, no ring, no dds-pub hand-off.
+// Returns the number of samples written (0 and `error` set when the writer cannot be made).
+uint64_t publish_vehicle_state_raw(uint32_t domain_id, double rate_hz, double duration_s, std::string& error);
+
 }  // namespace keel::net::dds

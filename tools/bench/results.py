@@ -259,14 +259,17 @@ def main():
                        env=dict(os.environ, KEEL_BIN=os.path.abspath(bin_dir)))
     m = re.search(r"ratio keel one-way p50 / ddsperf one-way p50: ([0-9.]+)", p.stdout)
     m1 = re.search(r"keel VehicleState one-way \(emit -> take\)\s+([0-9.]+)", p.stdout)
-    m2 = re.search(r"ddsperf ping/pong round trip \(baseline\)\s+([0-9.]+)", p.stdout)
-    m3 = re.search(r"ddsperf ping/pong round trip, listener\s+([0-9.]+)", p.stdout)
+    m2 = re.search(r"ddsperf ping/pong one-way, waitset \(baseline\)\s+([0-9.]+)", p.stdout)
+    m3 = re.search(r"ddsperf ping/pong one-way, listener\s+([0-9.]+)", p.stdout)
+    m4 = re.search(r"cyclone-only VehicleState one-way \(raw write\)\s+([0-9.]+)", p.stdout)
     if m and m1 and m2:
+        # ddsperf's printed 50% is already round trip / 2 (ddsperf.c update_roundtrip): not halved here.
         put("dds_latency_ratio_vs_ddsperf", float(m.group(1)), "x",
-            "ddsperf ping/pong one-way (round trip / 2) in waitset mode, same payload and rate", float(m2.group(1)) / 2,
+            "ddsperf ping/pong one-way (its round trip / 2) in waitset mode, same payload and rate", float(m2.group(1)),
             float(m.group(1)), "<= 1.5",
             note=f"keel one-way p50 {m1.group(1)} us (one hop more than ddsperf waitset: kernel thread -> dds-pub)"
-                 + (f"; ddsperf listener one-way {float(m3.group(1)) / 2:.1f} us" if m3 else ""))
+                 + (f"; ddsperf listener one-way {float(m3.group(1)):.1f} us" if m3 else "")
+                 + (f"; Cyclone-only one-way of Keel's stream (pub --raw) {float(m4.group(1)):.1f} us" if m4 else ""))
     else:
         put("dds_latency_ratio_vs_ddsperf", None, "x", "ddsperf", None, None, "<= 1.5",
             note="dds_bench.sh gave no figures: " + p.stdout[-200:].replace("\n", " "))

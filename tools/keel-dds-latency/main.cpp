@@ -2,7 +2,10 @@
 //   keel-dds-latency pub --rate 200 --duration 10 [--domain D]
 //     runs a Keel kernel on the real clock with the DDS bridge and a component that
 //     stamps OwnShip.t_sample_ns with CLOCK_MONOTONIC each tick: the real hand-off path
-//     (emit -> LatestRing -> eventfd -> dds-pub -> dds_write).
+//     (emit -> LatestRing -> futex wake -> dds-pub -> dds_write).
+//   keel-dds-latency pub --raw --rate 200 --duration 10 [--domain D]
+//     the Cyclone-only floor of that stream: one thread, Keel's writer and QoS, dds_write
+//     at the rate with t_sample_ns stamped just before it (no kernel, no hand-off).
 //   keel-dds-latency sub --count 1000 [--timeout S] [--domain D]
 //     receives and prints one JSON object: count, p50/p90/p99/max one-way latency in us,
 //     and p50/p90 of its part from dds_write to dds_take (the source timestamp).
@@ -54,10 +57,12 @@ int main(int argc, char** argv) {
   uint32_t domain = 0;
   double rate = 200, duration = 10, timeout = 30;
   uint64_t count = 1000;
+  bool raw = false;
   auto* pub = app.add_subcommand("pub", "Publish VehicleState from a Keel kernel");
   pub->add_option("--rate", rate, "Tick rate, Hz")->check(CLI::Range(10.0, 1000.0));
   pub->add_option("--duration", duration, "Seconds");
   pub->add_option("--domain", domain, "DDS domain id");
+  pub->add_flag("--raw", raw, "Cyclone only: dds_write from one thread, no kernel or hand-off");
   auto* sub = app.add_subcommand("sub", "Receive and report latency");
   sub->add_option("--count", count, "Samples");
   sub->add_option("--timeout", timeout, "Seconds");
@@ -81,6 +86,17 @@ int main(int argc, char** argv) {
     j["write_to_take_p90_us"] = pct(r.write_to_take_ns, 0.9);
     std::cout << j.dump() << std::endl;
     return r.one_way_ns.size() == count ? 0 : 1;
+  }
+
+  if (raw) {
+    std::string err;
+    const uint64_t n = keel::net::dds::publish_vehicle_state_raw(domain, rate, duration, err);
+    if (!err.empty()) {
+      std::cerr << "keel-dds-latency: " << err << '\n';
+      return 4;
+    }
+    std::cout << "{\"raw\":true,\"written\":" << n << "}" << std::endl;
+    return 0;
   }
 
   keel::kernel::MonotonicClock clock;
