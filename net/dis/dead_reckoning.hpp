@@ -62,6 +62,8 @@ struct DrCache {
 [[nodiscard]] DrCache make_cache(const DrState& s) noexcept;
 // Same results as dead_reckon() (to rounding), from the cache.
 void dead_reckon(const DrState& s, const DrCache& c, double t_s, Vec3& pos_ecef_m, Mat3& r_ecef_from_body) noexcept;
+// The position alone (the same bits as dead_reckon()'s pos_ecef_m, without the attitude).
+[[nodiscard]] Vec3 dead_reckon_position(const DrState& s, const DrCache& c, double t_s) noexcept;
 // The orientation part of the cached dead_reckon() alone, from the terms it uses (bit for
 // bit the same): r0 for the non-rotating algorithms, else r0 + e1(t) R0 W + e2(t) R0 W^2.
 // The DDS bridge copies these terms on the kernel thread and calls this on its own thread.

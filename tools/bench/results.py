@@ -195,19 +195,26 @@ def main():
             1e9 / cmac if cmac else None, (1e9 / cmac) / fps if cmac and fps else None,
             note="ratio: CMACs per second / frames ingested per second (>= 1: the MAC is part of the cost)")
 
-    # --- batch: simulated seconds per CPU second, SSN at 10 Hz (3 runs, median) ---------------
-    sim_s = 3600
+    # --- batch: simulated seconds per CPU second, SSN at 10 Hz (5 runs, median) ---------------
+    # The whole process's CPU (user + system: start-up included, as a user's batch pays it)
+    # over 10 simulated hours, long enough that start-up is a few per cent and the figure is
+    # the run's; the kernel thread's own CPU per tick and start-up are in the note.
+    sim_s = 36000
     runs = []
-    for _ in range(3):
+    for _ in range(5):
         cpu, wall, out = cpu_of([os.path.join(bin_dir, "keel"), "batch", "--rate", "10", "--duration", str(sim_s),
                                  "--quiet"])
-        runs.append((cpu, wall))
+        summ = json.loads(out.strip().splitlines()[-1]) if out.strip() else {}
+        runs.append((cpu, wall, summ.get("kernel_cpu_per_tick_us"), summ.get("startup_ms")))
     cpu = median([r[0] for r in runs])
     step = ns("BM_DynamicsSsnRk4Step")
     ceiling = 1e9 / (10 * step) if step else None  # the RTF the dynamics alone would allow
+    per_tick = median([r[2] for r in runs if r[2] is not None])
     put("batch_rtf", sim_s / cpu, "simulated s per CPU s", "dynamics alone (1 / (10 Hz x RK4 step))", ceiling,
         ceiling / (sim_s / cpu) if ceiling else None, ">= 20000",
-        note=f"median of 3 runs of {sim_s} s; wall {median([r[1] for r in runs]):.2f} s")
+        note=f"median of 5 runs of {sim_s} s (process CPU, start-up included; spread "
+             f"{min(r[0] for r in runs):.3f}-{max(r[0] for r in runs):.3f} s); wall {median([r[1] for r in runs]):.2f} s; "
+             f"kernel thread {per_tick} us CPU per tick; start-up {median([r[3] or 0 for r in runs])} ms")
 
     # --- live: keel run (DDS and DIS on, the default) beside cyclictest, 50 Hz and 1 kHz -------
     live50 = live_pair(bin_dir, 50, seconds)
@@ -259,14 +266,17 @@ def main():
                        env=dict(os.environ, KEEL_BIN=os.path.abspath(bin_dir)))
     m = re.search(r"ratio keel one-way p50 / ddsperf one-way p50: ([0-9.]+)", p.stdout)
     m1 = re.search(r"keel VehicleState one-way \(emit -> take\)\s+([0-9.]+)", p.stdout)
-    m2 = re.search(r"ddsperf ping/pong round trip \(baseline\)\s+([0-9.]+)", p.stdout)
-    m3 = re.search(r"ddsperf ping/pong round trip, listener\s+([0-9.]+)", p.stdout)
+    m2 = re.search(r"ddsperf ping/pong one-way, waitset \(baseline\)\s+([0-9.]+)", p.stdout)
+    m3 = re.search(r"ddsperf ping/pong one-way, listener\s+([0-9.]+)", p.stdout)
+    m4 = re.search(r"cyclone-only VehicleState one-way \(raw write\)\s+([0-9.]+)", p.stdout)
     if m and m1 and m2:
+        # ddsperf's printed 50% is already round trip / 2 (ddsperf.c update_roundtrip): not halved here.
         put("dds_latency_ratio_vs_ddsperf", float(m.group(1)), "x",
-            "ddsperf ping/pong one-way (round trip / 2) in waitset mode, same payload and rate", float(m2.group(1)) / 2,
+            "ddsperf ping/pong one-way (its round trip / 2) in waitset mode, same payload and rate", float(m2.group(1)),
             float(m.group(1)), "<= 1.5",
             note=f"keel one-way p50 {m1.group(1)} us (one hop more than ddsperf waitset: kernel thread -> dds-pub)"
-                 + (f"; ddsperf listener one-way {float(m3.group(1)) / 2:.1f} us" if m3 else ""))
+                 + (f"; ddsperf listener one-way {float(m3.group(1)):.1f} us" if m3 else "")
+                 + (f"; Cyclone-only one-way of Keel's stream (pub --raw) {float(m4.group(1)):.1f} us" if m4 else ""))
     else:
         put("dds_latency_ratio_vs_ddsperf", None, "x", "ddsperf", None, None, "<= 1.5",
             note="dds_bench.sh gave no figures: " + p.stdout[-200:].replace("\n", " "))
