@@ -240,6 +240,12 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
                       prev > 0x20 && prev < 0x7f ? prev : static_cast<unsigned char>(prev));
         return std::make_pair(line, std::string(what) + ", where no key or value can start");
       }
+      // After '.', only in a dotted key (a."b"): in a value ("x = 30.\"\"\"\"...") toml++ 3.3.0
+      // reads the quotes as part of the number and asks is_whitespace() of what follows,
+      // which runs into TOML_UNREACHABLE for some non-ASCII code points (tools/fuzz/mission).
+      if (prev == '.' && after_eq) {
+        return std::make_pair(line, std::string("a string after '.' in a value, where no key or value can start"));
+      }
       prev = c;
       const bool basic = c == '"';
       if (i + 2 < n && t[i + 1] == c && t[i + 2] == c) {  // multi-line string

@@ -242,3 +242,18 @@ TEST(TomlReader, AnEscapeBeforeANonAsciiCharacterIsASyntaxErrorNotUndefinedBehav
   auto doc = Document::parse_text("a = \"\\\\\xc3\xa9\"\nb = \"\"\"\\\\\n\xc3\xa9\"\"\"\nc = \"\"\"x\\\n  y \xc3\xa9\"\"\"\n", "ok.toml", d);
   CHECK_TEXT(doc != nullptr, d.text().c_str());
 }
+
+// Regression (tools/fuzz/mission, issue 16): a string right after '.' in a value
+// ("x = 30.\"\"\"\"" then U+FEEF) went into toml++ 3.3.0's TOML_UNREACHABLE; refused naming
+// the line. Dotted keys with a quoted part still parse.
+TEST(TomlReader, AStringAfterADotInAValueIsASyntaxError) {
+  for (const char* text : {"x = 30.\"\"\"\"\xef\xbb\xaf\"\"\n", "x = 1.\"a\"\n", "x = [1.'b']\n"}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "d.toml", d) == nullptr, text);
+    CHECK_TEXT(d.lines().size() == 1 && d.lines()[0].rfind("d.toml:1: TOML syntax error: a string after '.'", 0) == 0,
+               d.text().c_str());
+  }
+  Diagnostics d;
+  auto doc = Document::parse_text("a.\"b\" = 1\n[t]\nc.'d' = { e.\"f\" = 2 }\n", "ok.toml", d);
+  CHECK_TEXT(doc != nullptr, d.text().c_str());
+}
