@@ -1,6 +1,7 @@
 // Remote entity table: insert/refresh/timeout, capacity, ordering, index integrity under
 // churn (against std::map), dead reckoning on step, and no allocation in the run phase.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -127,8 +128,23 @@ TEST(DisEntityTable, UpdateAndStepNeverAllocate) {
 // The table's structure-of-arrays step gives the same bits as the full formulas
 // (dead_reckon() with its cache, then NedOrigin::ned_from_ecef()) for every algorithm 0..9
 // and an unknown one, through updates, steps and a removal that moves entities.
-TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
-  EntityTable t(10'000, 30 * kS, kOrigin);
+// `base`: the time of the first update (the step's per-entity time is computed from doubles
+// below 2^53 ns and by an exact integer conversion beyond); `timeout_ns` short enough
+// removes entities (the last one moves into the hole) part way through.
+static bool same_bits(const double* a, const double* b, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    if (std::bit_cast<uint64_t>(a[i]) != std::bit_cast<uint64_t>(b[i])) return false;
+  }
+  return true;
+}
+struct BitIdentity {
+  size_t compared = 0, differ = 0;
+};
+static BitIdentity step_against_full_formulas(int64_t base, int64_t timeout_ns) {
+  BitIdentity res;
+  size_t& compared = res.compared;
+  size_t& differ = res.differ;
+  EntityTable t(10'000, timeout_ns, kOrigin);
   auto make = [](uint16_t ent, uint8_t alg) {
     EntityState p = es(1, 1, ent);
     p.dr.algorithm = alg;
@@ -140,11 +156,10 @@ TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
   };
   uint16_t ent = 1;
   for (int rep = 0; rep < 3; ++rep) {
-    for (uint8_t alg = 0; alg <= 10; ++alg) (void)t.update(make(ent++, alg), 0);
+    for (uint8_t alg = 0; alg <= 10; ++alg) (void)t.update(make(ent++, alg), base);
   }
-  (void)t.update(make(3, 4), kS / 2);  // a refresh at another time
-  size_t compared = 0, differ = 0;
-  for (int64_t now = kS / 50; now <= 5 * kS; now += kS / 3) {
+  (void)t.update(make(3, 4), base + kS / 2);  // a refresh at another time
+  for (int64_t now = base + kS / 50; now <= base + 5 * kS; now += kS / 3) {
     t.step(now);
     if (now > 2 * kS) (void)t.update(make(40, 8), now);  // an update between steps
     for (size_t i = 0; i < t.size(); ++i) {
@@ -160,19 +175,36 @@ TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
       const Vec3 gp = t.pos_ecef(i), gn = t.pos_ned(i);
       const Mat3 gr = t.r_ecef_from_body(e);
       ++compared;
-      if (std::memcmp(gp.data(), pos.data(), sizeof(double) * 3) != 0 ||
-          std::memcmp(gn.data(), ned.data(), sizeof(double) * 3) != 0 ||
-          std::memcmp(gr.data(), r.data(), sizeof(double) * 9) != 0) {
+      const bool dp = !same_bits(gp.data(), pos.data(), 3), dn = !same_bits(gn.data(), ned.data(), 3),
+                 dr = !same_bits(gr.data(), r.data(), 9);
+      if (dp || dn || dr) {
         if (++differ <= 5) {
           std::printf("entity %u algorithm %u at %lld ns: [%d %d %d] ecef %.17g %.17g %.17g vs %.17g %.17g %.17g, ned %.17g vs %.17g\n",
                       e.id.entity, e.dr.algorithm, static_cast<long long>(now),
-                      std::memcmp(gp.data(), pos.data(), 24) != 0, std::memcmp(gn.data(), ned.data(), 24) != 0,
-                      std::memcmp(gr.data(), r.data(), 72) != 0, gp.x(), gp.y(), gp.z(), pos.x(),
+                      dp, dn, dr, gp.x(), gp.y(), gp.z(), pos.x(),
                       pos.y(), pos.z(), gn.x(), ned.x());
         }
       }
     }
   }
-  CHECK(compared > 300);
-  LONGS_EQUAL(0, differ);
+  return res;
+}
+
+TEST(DisEntityTable, StepIsBitIdenticalToTheFullFormulasForEveryAlgorithm) {
+  const BitIdentity r = step_against_full_formulas(0, 30 * kS);
+  CHECK(r.compared > 300);
+  LONGS_EQUAL(0, r.differ);
+}
+
+TEST(DisEntityTable, StepIsBitIdenticalWithLargeTimesAndRemovals) {
+  // Just below 2^53 ns (the double path, exact), beyond it (the integer conversion), and a
+  // timeout that removes the entities not refreshed after 3 s.
+  for (const int64_t base : {(int64_t{1} << 53) - 10 * kS, (int64_t{1} << 53) + 12'345, int64_t{-7} * kS}) {
+    const BitIdentity r = step_against_full_formulas(base, 30 * kS);
+    CHECK(r.compared > 300);
+    LONGS_EQUAL(0, r.differ);
+  }
+  const BitIdentity r = step_against_full_formulas(0, 3 * kS);
+  CHECK(r.compared > 200);
+  LONGS_EQUAL(0, r.differ);
 }
