@@ -236,7 +236,14 @@ namespace {
 // loop vectorises. -O2's vectoriser ("very cheap" cost model) refuses a loop whose trip
 // count may leave a remainder; this one is element-wise IEEE arithmetic (the same bits per
 // lane; no fused multiply-add on the baseline x86-64 target), so it gets the dynamic model.
-__attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic"))) void world_axes_pass(
+// GCC only: clang has no optimize attribute (and -Werror refuses an unknown one); its own
+// vectoriser takes this loop at -O2.
+#if defined(__GNUC__) && !defined(__clang__)
+#define KEEL_VECTORISE __attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic")))
+#else
+#define KEEL_VECTORISE
+#endif
+KEEL_VECTORISE void world_axes_pass(
     size_t n, double td, const double* __restrict tu, const double* __restrict p0x, const double* __restrict p0y,
     const double* __restrict p0z, const double* __restrict vx, const double* __restrict vy,
     const double* __restrict vz, const double* __restrict ax, const double* __restrict ay,
