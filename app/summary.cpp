@@ -545,6 +545,7 @@ std::string summary_json(Topology& topo) {
     if (m.alarms & crew::kAlarmOwnShipHit) alarms.push_back("own_ship_hit");
     if (m.alarms & crew::kAlarmDisSendFailed) alarms.push_back("dis_send_failed");
     if (m.alarms & crew::kAlarmDeadlineMissed) alarms.push_back("deadline_missed");
+    if (m.alarms & crew::kAlarmCanBusOff) alarms.push_back("can_bus_off");
     c["alarms"] = alarms;
     c["ordered"] = {{"course_deg", m.ordered_course_deg}, {"depth_m", m.ordered_depth_m},
                     {"speed_kn", m.ordered_speed_kn}};

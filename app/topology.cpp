@@ -224,6 +224,7 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
   t->kernel_->add_component(t->can_.get());
   t->crew_->watch_io_alarms(&t->io_alarms_);
   t->crew_->watch_deadline(&t->kernel_->stats());
+  t->crew_->watch_bus(t->can_.get());
   t->kernel_->add_component(t->crew_.get());
   // The own ship: reads the settled control positions in actuate, steps the dynamics and
   // writes ownship_ in step, before anything emits.

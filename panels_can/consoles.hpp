@@ -76,7 +76,7 @@ enum class RemoteBusReason : uint8_t {
 };
 const char* remote_bus_reason_name(RemoteBusReason r) noexcept;
 
-class CanConsoles final : public kernel::Component {
+class CanConsoles final : public kernel::Component, public kernel::crew::BusOffSource {
  public:
   CanConsoles(const ConsolesConfig& cfg, kernel::crew::Arbiter& arbiter, kernel::Rejections& rejections);
 
@@ -94,6 +94,9 @@ class CanConsoles final : public kernel::Component {
     return last_bus_off_ns_ >= 0 && now_ns - last_bus_off_ns_ < kBusOffHold_ns ? hal::BusState::kBusOff : bus_state_;
   }
   static constexpr int64_t kBusOffHold_ns = 2'000'000'000;
+  [[nodiscard]] bool bus_off_shown(int64_t now_ns) const noexcept override {
+    return shown_bus_state(now_ns) == hal::BusState::kBusOff;
+  }
   // The remote bridge's reported bus state (advisory), held in bus-off the same way.
   [[nodiscard]] hal::BusState remote_bus_state() const noexcept { return remote_bus_state_; }
   [[nodiscard]] hal::BusState shown_remote_bus_state(int64_t now_ns) const noexcept {

@@ -514,6 +514,7 @@ void Arbiter::emit(const TickContext& ctx) noexcept {
     }
     if (deadline_missed_ns_ >= 0 && ctx.sim_time_ns - deadline_missed_ns_ <= hold_ns) alarms |= kAlarmDeadlineMissed;
   }
+  if (bus_ != nullptr && bus_->bus_off_shown(ctx.sim_time_ns)) alarms |= kAlarmCanBusOff;
   if (weapons_readout_ != nullptr && (weapons_readout_->alarms & weapons::kAlarmOwnShipHit) != 0) {
     alarms |= kAlarmOwnShipHit;
   }

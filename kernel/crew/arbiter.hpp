@@ -125,6 +125,8 @@ class Arbiter final : public Component {
   // that overran its deadline raises kAlarmDeadlineMissed for alarm_hold_s of simulated
   // time. Wall-clock facts: shown in the master state, never hashed; may be null.
   void watch_deadline(const TickStats* s) noexcept { deadline_stats_ = s; }
+  // Configure: the console bus whose bus-off raises kAlarmCanBusOff (read in emit); may be null.
+  void watch_bus(const BusOffSource* b) noexcept { bus_ = b; }
   [[nodiscard]] uint64_t stations_lost() const noexcept { return stations_lost_; }
   [[nodiscard]] uint64_t handovers() const noexcept { return handovers_; }
   // Relief requests that expired before the holder released the role.
@@ -145,6 +147,7 @@ class Arbiter final : public Component {
  private:
   const IoAlarms* io_alarms_ = nullptr;
   const TickStats* deadline_stats_ = nullptr;
+  const BusOffSource* bus_ = nullptr;
   uint64_t deadline_misses_seen_ = 0;   // overruns + skipped slots last seen (not hashed)
   int64_t deadline_missed_ns_ = -1;     // simulated time of the last new miss (not hashed)
   [[nodiscard]] RangeOutcome range(Field f, double v, double& out) const noexcept {

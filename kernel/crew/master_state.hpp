@@ -30,6 +30,15 @@ enum Alarm : uint32_t {
   kAlarmOwnShipHit = 1u << 6,        // a Detonation within lethal range of the own ship (kernel/weapons)
   kAlarmDisSendFailed = 1u << 7,     // DIS datagrams cannot be sent (an I/O alarm, not hashed)
   kAlarmDeadlineMissed = 1u << 8,    // a tick overran its deadline in the last alarm_hold_s (wall clock, not hashed)
+  kAlarmCanBusOff = 1u << 9,         // the console CAN bus went off (held as the consoles show it; panels_can)
+};
+
+// A bus whose bus-off the master state shows (panels_can's CanConsoles): so a DDS panel or an
+// instructor sees it too, not only consoles on the bus that is off.
+class BusOffSource {
+ public:
+  virtual ~BusOffSource() = default;
+  [[nodiscard]] virtual bool bus_off_shown(int64_t now_ns) const noexcept = 0;
 };
 
 struct StationStatus {

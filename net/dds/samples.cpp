@@ -66,7 +66,8 @@ void fill_master_state(const kernel::crew::MasterState& s, MasterStateMsg& o) no
                     crew::kAlarmLogWriteFailed == keel_msgs_msg_MasterState_Constants_ALARM_LOG_WRITE_FAILED &&
                     crew::kAlarmOwnShipHit == keel_msgs_msg_MasterState_Constants_ALARM_OWN_SHIP_HIT &&
                     crew::kAlarmDisSendFailed == keel_msgs_msg_MasterState_Constants_ALARM_DIS_SEND_FAILED &&
-                    crew::kAlarmDeadlineMissed == keel_msgs_msg_MasterState_Constants_ALARM_DEADLINE_MISSED,
+                    crew::kAlarmDeadlineMissed == keel_msgs_msg_MasterState_Constants_ALARM_DEADLINE_MISSED &&
+                    crew::kAlarmCanBusOff == keel_msgs_msg_MasterState_Constants_ALARM_CAN_BUS_OFF,
                 "alarm bits");
   o.tick = s.tick;
   o.t_sample_ns = s.t_sample_ns;

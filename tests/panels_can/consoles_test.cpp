@@ -89,6 +89,7 @@ struct Rig {
     std::string err;
     CHECK_TRUE_TEXT(arb->configure(err), err.c_str());
     can = std::make_unique<CanConsoles>(ConsolesConfig{}, *arb, kernel->rejections());
+    arb->watch_bus(can.get());
     master_out = std::make_unique<CanMasterOut>(ConsolesConfig{}, *arb, *can, own, &tx);
     kernel->add_source(&src);
     kernel->add_component(can.get());
@@ -314,11 +315,22 @@ TEST(CanConsoles, ErrorFramesDriveTheBusStateShownInTheMasterState) {
   off.flags = hal::kCanError;
   off.len = 8;
   rig.add(2, off);
+  hal::CanFrame restarted = off;
+  restarted.id = hal::kCanErrRestarted;
+  rig.add(20, restarted);
   rig.start();
   rig.run(8);
   CHECK(rig.can->bus_state() == hal::BusState::kBusOff);
   UNSIGNED_LONGS_EQUAL(1, rig.can->bus_off_events());
   DOUBLES_EQUAL(3.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::bus_state), 0);
+  // The master state carries it too (DDS panels and the summary see it, not only consoles on
+  // the bus that is off), held as the consoles show it, 2 s after the last bus-off.
+  CHECK((rig.arb->last_master().alarms & crew::kAlarmCanBusOff) != 0);
+  rig.run(90);  // tick 98: restarted at 20, still within the hold
+  CHECK((rig.arb->last_master().alarms & crew::kAlarmCanBusOff) != 0);
+  rig.run(10);  // tick 108: 2.1 s after the bus-off
+  CHECK(rig.can->bus_state() == hal::BusState::kActive);
+  CHECK((rig.arb->last_master().alarms & crew::kAlarmCanBusOff) == 0);
   UNSIGNED_LONGS_EQUAL(0, rig.kernel->rejections().total());
 }
 
@@ -344,6 +356,7 @@ TEST(CanConsoles, ABridgedBusOffIsAdvisoryAndNeverRaisesTheBusOffAlarm) {
   DOUBLES_EQUAL(0.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::bus_state), 0);
   DOUBLES_EQUAL(3.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::remote_bus_state), 0);
   DOUBLES_EQUAL(1.0, rig.sent_signal(dbc::kMsCrew, dbc::MsCrew::remote_bus_reason), 0);
+  CHECK((rig.arb->last_master().alarms & crew::kAlarmCanBusOff) == 0);
   UNSIGNED_LONGS_EQUAL(0, rig.kernel->rejections().total());
 }
 
