@@ -501,7 +501,7 @@ struct Renderer::Impl {
     const double d = 0.5 * static_cast<double>(bottom_half) / bottom_n;
     for (size_t k = 0; k < bottom_data.v.size() / 6; ++k) {
       float* vx = &bottom_data.v[k * 6];
-      const double de = vx[0], dn = -static_cast<double>(vx[2]);
+      const double de = static_cast<double>(vx[0]), dn = -static_cast<double>(vx[2]);
       vx[1] = static_cast<float>(h(dn, de));
       const double gx = (h(dn, de + d) - h(dn, de - d)) / (2 * d), gn = (h(dn + d, de) - h(dn - d, de)) / (2 * d);
       const Vec3f nrm = Vec3f(static_cast<float>(-gx), 1.0f, static_cast<float>(gn)).normalized();
@@ -970,8 +970,8 @@ FrameStats Renderer::Impl::draw_3d(const FrameInput& in, int w, int h) {
   // has the horizontal direction (u, cos p - v sin p) about the view's heading at pitch p;
   // the widest is at a corner. A wedge's margin is a degree beyond its own span.
   Sight sight;
-  sight.x = eye.x();
-  sight.z = eye.z();
+  sight.x = static_cast<double>(eye.x());
+  sight.z = static_cast<double>(eye.z());
   sight.yaw = yaw;
   {
     const double tv = std::tan(fovy / 2), tu = tv * aspect;
