@@ -17,14 +17,8 @@ set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 bin=${KEEL_BIN:-$root/build/bin}
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds-loopback.xml}
-if [[ -z ${KEEL_DDS_NETNS:-} ]]; then
-  for u in "unshare -n" "unshare -rn"; do
-    if $u sh -c 'ip link set lo up' 2>/dev/null; then
-      export KEEL_DDS_NETNS=1
-      exec $u bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$@"
-    fi
-  done
-fi
+source "$root/tools/bench/netns.sh"
+in_private_netns "$0" "$@"
 tmp=$(mktemp -d /tmp/keel-dds-bench.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 domain=$((100 + $$ % 80))

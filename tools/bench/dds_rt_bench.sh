@@ -13,14 +13,8 @@ root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 bin=${KEEL_BIN:-$root/build/bin}
 out=${KEEL_BUILD:-$root/build}/bench
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds-loopback.xml}
-if [[ -z ${KEEL_DDS_NETNS:-} ]]; then
-  for u in "unshare -n" "unshare -rn"; do
-    if $u sh -c 'ip link set lo up' 2>/dev/null; then
-      export KEEL_DDS_NETNS=1
-      exec $u bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$@"
-    fi
-  done
-fi
+source "$root/tools/bench/netns.sh"
+in_private_netns "$0" "$@"
 mkdir -p "$out"
 rm -f "$out/dds_rt.json"  # no stale figures: results.py notes a missing file
 tmp=$(mktemp -d /tmp/keel-dds-rt-bench.XXXXXX)
