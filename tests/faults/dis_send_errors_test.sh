@@ -38,7 +38,11 @@ kp=$FAULT_PID
 wait_for 30 json_lines_match "$T/master.out" 'm["alarms"] & 128' ||
   bail "no master state with ALARM_DIS_SEND_FAILED within 30 s: $(tail -3 "$T/keel.err")"
 check "while the route is unreachable keel still runs (the send thread does not stall it)" kill -0 "$kp"
-check "stderr says ALARM: DIS send failed (errno named) while running" grep -Eq "ALARM: DIS send failed \((Network is unreachable|No route to host)\)" "$T/keel.err"
+# The ALARM line comes from the main thread's status poll (every 200 ms), not with the
+# master state sample: wait for it, as for the sample.
+alarm_re="ALARM: DIS send failed \((Network is unreachable|No route to host)\)"
+wait_for 10 grep -Eq "$alarm_re" "$T/keel.err"
+check "stderr says ALARM: DIS send failed (errno named) while running" grep -Eq "$alarm_re" "$T/keel.err"
 grep -m1 "ALARM" "$T/keel.err" | sed 's/^/# /'
 check "nothing reached the destination while unreachable" test ! -e "$T/rx.txt"
 # Two more seconds of failed sends (20 master state samples at 10 Hz), then the route comes back.
