@@ -10,17 +10,11 @@ set -uo pipefail
 : "${KEEL_ROOT:=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$KEEL_ROOT/config/cyclonedds-loopback.xml}
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
+. "$KEEL_ROOT/tools/netns.sh"
 
 dds_enter_netns() {
   if [[ -z ${KEEL_DDS_NETNS:-} ]]; then
-    # As root: unshare -n. Unprivileged: a user namespace maps us to root inside (-r).
-    local u
-    for u in "unshare -n" "unshare -rn"; do
-      if $u sh -c 'ip link set lo up' 2>/dev/null; then
-        export KEEL_DDS_NETNS=1
-        exec $u bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$@"
-      fi
-    done
+    in_private_netns "$0" "$@"  # as root unshare -n, else a user namespace (-rn); returns if neither
     export KEEL_DDS_NETNS=0
     echo "# unshare -n not permitted here: plain loopback"
   fi

@@ -17,7 +17,7 @@ set -uo pipefail
 root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 bin=${KEEL_BIN:-$root/build/bin}
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds-loopback.xml}
-source "$root/tools/bench/netns.sh"
+source "$root/tools/netns.sh"
 in_private_netns "$0" "$@"
 tmp=$(mktemp -d /tmp/keel-dds-bench.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT

@@ -13,7 +13,7 @@ root=${KEEL_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 bin=${KEEL_BIN:-$root/build/bin}
 out=${KEEL_BUILD:-$root/build}/bench
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds-loopback.xml}
-source "$root/tools/bench/netns.sh"
+source "$root/tools/netns.sh"
 in_private_netns "$0" "$@"
 mkdir -p "$out"
 rm -f "$out/dds_rt.json"  # no stale figures: results.py notes a missing file
