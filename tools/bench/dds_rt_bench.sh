@@ -31,37 +31,18 @@ kn=$!
 cyclictest -t1 -p50 -m -q -i"$interval_us" -D"$secs" -h 100000 >"$tmp/cyc.out" 2>"$tmp/cyc.err" &
 cy=$!
 wait "$kd" "$kn" "$cy"
-/usr/bin/python3 - "$tmp/dds.json" "$tmp/nodds.json" "$tmp/cyc.out" "$out/dds_rt.json" "$secs" "$rate" <<'PY'
-import json, os, re, sys
-dds_p, nodds_p, cyc_p, out_p, secs, rate = sys.argv[1:]
+/usr/bin/python3 - "$tmp/dds.json" "$tmp/nodds.json" "$tmp/cyc.out" "$out/dds_rt.json" "$secs" "$rate" "$root/tools/bench" <<'PY'
+import json, os, sys
+dds_p, nodds_p, cyc_p, out_p, secs, rate, bench_dir = sys.argv[1:]
+sys.path.insert(0, bench_dir)
+from results import cyclictest_hist  # one parser of cyclictest's histogram
 load = [float(x) for x in open("/proc/loadavg").read().split()[:3]]
 
 def summary(path):
     lines = open(path).read().strip().splitlines()
     return json.loads(lines[-1]) if lines else {}
 
-def cyclictest(path):
-    """p50, p99, max (us) and samples from cyclictest -h (1 us bins)."""
-    text = open(path).read()
-    hist = {}
-    for line in text.splitlines():
-        m = re.match(r"^(\d+)\s+(\d+)\s*$", line)
-        if m:
-            hist[int(m.group(1))] = hist.get(int(m.group(1)), 0) + int(m.group(2))
-    n = sum(hist.values())
-    if n == 0:
-        return None
-    def q(f):
-        acc = 0
-        for k in sorted(hist):
-            acc += hist[k]
-            if acc >= f * n:
-                return k
-        return max(hist)
-    m = re.search(r"# Max Latencies:\s+(\d+)", text)
-    return {"p50": q(0.5), "p99": q(0.99), "max": int(m.group(1)) if m else max(hist), "samples": n}
-
-d, nd, c = summary(dds_p), summary(nodds_p), cyclictest(cyc_p)
+d, nd, c = summary(dds_p), summary(nodds_p), cyclictest_hist(open(cyc_p).read())
 if not d.get("lateness_us") or not c:
     print("dds_rt_bench: incomplete (keel run with DDS or cyclictest produced no figures)")
     sys.exit(0)

@@ -65,7 +65,8 @@ def thread_cpu_ns(pid):
 
 
 def cyclictest_hist(text):
-    """(mean_us, p99_us, max_us, samples) from cyclictest -h output."""
+    """{mean, p50, p99, max, samples} (us) from cyclictest -h output (1 us bins); None if empty.
+    Also used by dds_rt_bench.sh."""
     hist = {}
     for line in text.splitlines():
         m = re.match(r"^(\d+)\s+(\d+)\s*$", line)
@@ -74,15 +75,16 @@ def cyclictest_hist(text):
     n = sum(hist.values())
     if n == 0:
         return None
-    mean = sum(k * v for k, v in hist.items()) / n
-    acc, p99 = 0, 0
-    for k in sorted(hist):
-        acc += hist[k]
-        if acc >= 0.99 * n:
-            p99 = k
-            break
+    def q(f):
+        acc = 0
+        for k in sorted(hist):
+            acc += hist[k]
+            if acc >= f * n:
+                return k
+        return max(hist)
     m = re.search(r"# Max Latencies:\s+(\d+)", text)
-    return mean, p99, int(m.group(1)) if m else max(hist), n
+    return {"mean": sum(k * v for k, v in hist.items()) / n, "p50": q(0.5), "p99": q(0.99),
+            "max": int(m.group(1)) if m else max(hist), "samples": n}
 
 
 def keel_p99_us(summary):
@@ -222,7 +224,7 @@ def main():
     for tag, lv, rate in (("50hz", live50, 50), ("1khz", live1k, 1000)):
         s, c = lv["summary"], lv["cyclictest"]
         if s and c:
-            mean_c, p99_c, max_c, n_c = c
+            mean_c, p99_c, max_c = c["mean"], c["p99"], c["max"]
             put(f"wakeup_latency_ratio_vs_cyclictest_{tag}", s["mean_lateness_us"] / mean_c if mean_c else None, "x",
                 f"cyclictest -i {int(1e6 / rate)} mean {mean_c:.1f} us", mean_c,
                 s["mean_lateness_us"] / mean_c if mean_c else None, "<= 1.5",
