@@ -166,6 +166,8 @@ RunConfig read_run_config(const std::string& text, const std::string& name,
     rc.dds.health_hz = d->number("health_hz", 0.0, 1000.0, rc.dds.health_hz);
     rc.dds.remote_entities_per_tick = static_cast<uint32_t>(
         d->integer("remote_entities_per_tick", 0, 1024, rc.dds.remote_entities_per_tick));
+    rc.dds.publisher_cpu = static_cast<net::dds::PublisherCpu>(
+        d->choice("publisher_cpu", {"kernel", "any"}, static_cast<size_t>(rc.dds.publisher_cpu)));
     d->finish();
   }
   read_vehicle_section(root, files, diag, rc.vehicle);

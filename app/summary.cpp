@@ -657,6 +657,13 @@ std::string summary_json(Topology& topo) {
     }
     d["control_by_publisher"] = pubs;
     d["remote_disposed"] = s.remote_disposed;
+    // How dds-pub was released (issue 16 item 4): at the kernel's deadline on its CPU
+    // (pub_released, no system call in emit) or by a wake from emit (pub_wakes, the fallback).
+    d["publisher_cpu"] = dds->config().publisher_cpu == net::dds::PublisherCpu::kKernel ? "kernel" : "any";
+    d["pub_cpu"] = s.pub_cpu;
+    d["pub_released"] = s.pub_released;
+    d["pub_wakes"] = s.pub_wakes;
+    d["pub_repins"] = s.pub_repins;
     j["dds"] = d;
   }
   if (auto* v = topo.vehicle()) {

@@ -274,7 +274,9 @@ std::unique_ptr<Topology> Topology::build(const RunConfig& cfg, const RunOptions
     if (t->sensors_ != nullptr && cfg.sensors.config.sonar.present) feeds.waterfall = t->sensors_->add_waterfall_reader();
     feeds.own_id = cfg.dis.id;
     std::string err;
-    t->dds_ = net::dds::Bridge::create(cfg.dds, feeds, cfg.kernel.rate_hz, err);
+    net::dds::DdsConfig dds_cfg = cfg.dds;
+    dds_cfg.kernel_cpu = cfg.realtime.cpu;  // pinned kernel thread: dds-pub starts on its CPU
+    t->dds_ = net::dds::Bridge::create(dds_cfg, feeds, cfg.kernel.rate_hz, err);
     if (!t->dds_) {
       diag.error("[dds]", 0, "", err + " (disable with keel run --no-dds)");
       return nullptr;

@@ -22,6 +22,11 @@ struct TickContext {
   int64_t dt_ns = 0;         // fixed step
   double dt_s = 0.0;
   bool frozen = false;       // DIS Stop/Freeze: actuate and step are skipped
+  // The wall (the kernel clock's, CLOCK_MONOTONIC) deadline of this tick's slot, t0 + slot·dt;
+  // 0 when the clock is simulated or the tick has no deadline (run_one_tick). Not simulation
+  // state: a component may use it only to schedule its own I/O threads (the DDS publisher
+  // sleeps to the next one), never in what it computes or hashes.
+  int64_t deadline_ns = 0;
   KernelControl* control = nullptr;
 };
 

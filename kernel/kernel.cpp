@@ -70,6 +70,7 @@ void Kernel::tick_once() noexcept {
   ctx.dt_ns = dt_ns_;
   ctx.dt_s = static_cast<double>(dt_ns_) * 1e-9;
   ctx.frozen = frozen_;
+  ctx.deadline_ns = slot_deadline_ns_;
   ctx.control = this;
 
   // Wall time on the kernel's clock every tick (vDSO); CPU time on sampled ticks only,
@@ -181,6 +182,7 @@ void Kernel::run(const std::atomic<bool>& stop) noexcept {
     }
     if (now < deadline) break;  // stopped while sleeping
     stats_.record_lateness(now - deadline);
+    slot_deadline_ns_ = clock_.simulated() ? 0 : deadline;
     tick_once();
 
     const int64_t end = clock_.now_ns();
@@ -198,6 +200,7 @@ void Kernel::run(const std::atomic<bool>& stop) noexcept {
       late_streak = 0;
     }
   }
+  slot_deadline_ns_ = 0;  // run_one_tick() after run(): no deadline
   const alloc::Counts d = alloc::delta(base);
   allocs_after_freeze_.allocs += d.allocs;  // accumulates over run() and run_one_tick()
   allocs_after_freeze_.frees += d.frees;

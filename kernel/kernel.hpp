@@ -132,6 +132,7 @@ class Kernel final : public KernelControl {
   bool stop_requested_ = false;
   uint64_t tick_ = 0;
   int64_t sim_time_ns_ = 0;
+  int64_t slot_deadline_ns_ = 0;  // run(): the wall deadline of the running tick's slot (TickContext)
   int64_t run_cpu_ns_ = 0;
   uint64_t inputs_ = 0;
   uint64_t state_hash_ = StateHasher::kOffset;

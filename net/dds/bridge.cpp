@@ -1,6 +1,9 @@
 #include "net/dds/bridge.hpp"
 
 #include <linux/futex.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -40,6 +43,24 @@ long futex(std::atomic<uint32_t>& word, int op, uint32_t val, const timespec* ti
   return ::syscall(SYS_futex, reinterpret_cast<uint32_t*>(&word), op, val, timeout, nullptr, 0);
 }
 
+// dds-pub's release: waits on the same word until an absolute CLOCK_MONOTONIC time (the
+// kernel's next deadline). Returns at once when the word is no longer `val` (an emit came
+// meanwhile), at the deadline, or when stop() wakes it.
+void futex_wait_until(std::atomic<uint32_t>& word, uint32_t val, int64_t deadline_ns) noexcept {
+  timespec at{};
+  at.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
+  at.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
+  (void)::syscall(SYS_futex, reinterpret_cast<uint32_t*>(&word), FUTEX_WAIT_BITSET_PRIVATE, val, &at,
+                  nullptr, FUTEX_BITSET_MATCH_ANY);
+}
+
+bool pin_to(int cpu) noexcept {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(static_cast<size_t>(cpu), &set);
+  return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+}
+
 uint64_t period_ticks(double hz, double rate_hz) noexcept {
   if (hz <= 0.0) return 0;
   const double p = std::floor(rate_hz / hz);
@@ -62,9 +83,17 @@ struct Bridge::Impl {
   dds_entity_t control_reader = 0;
   dds_entity_t waitset = 0;
   dds_entity_t guard = 0;
+  // Written by emit, read by dds-pub (one cache line): the futex word, the kernel's next
+  // wall deadline (0: none known) and the CPU the kernel thread ran its emit on.
   alignas(64) std::atomic<uint32_t> wake_seq{0};   // futex word: bumped by each emit
+  std::atomic<int32_t> kernel_cpu{-1};
+  std::atomic<int64_t> next_deadline_ns{0};
   alignas(64) std::atomic<uint32_t> pub_waiting{0};  // dds-pub is (about to be) in FUTEX_WAIT
   std::atomic<uint64_t> wake_calls{0};              // FUTEX_WAKE system calls made by emit
+  std::atomic<uint64_t> pub_released{0};  // dds-pub woke at the deadline and found the tick's samples
+  std::atomic<uint64_t> pub_repins{0};    // dds-pub moved to the kernel thread's new CPU
+  std::atomic<int32_t> pub_cpu{-1};       // the CPU dds-pub is pinned to (-1: not pinned)
+  int32_t emit_cpu = -1;                  // kernel thread: the CPU last stored in kernel_cpu
 
   // Kernel thread -> dds-pub.
   kernel::LatestRing<VehicleStateMsg, 8> vehicle_ring;
@@ -216,22 +245,62 @@ struct Bridge::Impl {
     }
   }
 
+  // dds-pub. publisher_cpu = kernel: on the kernel thread's CPU (re-pinned when emit reports
+  // another), sleeping to the kernel's next deadline: the timer interrupt that releases the
+  // kernel thread releases dds-pub too, and the SCHED_FIFO kernel thread runs its tick first,
+  // so dds-pub finds that tick's samples without a wake from emit. When it finds nothing new
+  // (no deadline known, the kernel on another CPU, an overrun, FIFO refused), and always with
+  // publisher_cpu = any, it waits on the futex with pub_waiting set and emit wakes it.
   void pub_loop() noexcept {
     const timespec timeout{0, 200'000'000};  // re-checks stop
+    const bool follow = cfg.publisher_cpu == PublisherCpu::kKernel;
+    if (follow) {
+      (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // expire with the kernel's timer
+      if (cfg.kernel_cpu >= 0 && pin_to(cfg.kernel_cpu)) pub_cpu.store(cfg.kernel_cpu, std::memory_order_relaxed);
+    }
+    uint32_t seen = wake_seq.load(std::memory_order_seq_cst);
     while (!stop.load(std::memory_order_acquire)) {
-      const uint32_t seen = wake_seq.load(std::memory_order_seq_cst);
-      drain_rings();
+      drain_rings();  // every sample up to `seen` at least
+      int64_t next = 0;
+      if (follow) {
+        const int32_t cpu = kernel_cpu.load(std::memory_order_relaxed);
+        if (cpu >= 0 && cpu != pub_cpu.load(std::memory_order_relaxed) && pin_to(cpu)) {
+          pub_cpu.store(cpu, std::memory_order_relaxed);
+          pub_repins.fetch_add(1, std::memory_order_relaxed);
+        }
+        next = next_deadline_ns.load(std::memory_order_relaxed);
+      }
+      if (next > 0) {
+        futex_wait_until(wake_seq, seen, next);
+        const uint32_t now = wake_seq.load(std::memory_order_seq_cst);
+        if (now != seen) {
+          pub_released.fetch_add(1, std::memory_order_relaxed);
+          seen = now;
+          continue;
+        }
+      }
       pub_waiting.store(1, std::memory_order_seq_cst);
       if (wake_seq.load(std::memory_order_seq_cst) == seen && !stop.load(std::memory_order_acquire)) {
         (void)futex(wake_seq, FUTEX_WAIT_PRIVATE, seen, &timeout);  // EAGAIN: bumped meanwhile
       }
       pub_waiting.store(0, std::memory_order_relaxed);
+      seen = wake_seq.load(std::memory_order_seq_cst);
     }
     drain_rings();
   }
 
-  // Kernel thread, end of emit: a system call only when dds-pub waits.
-  void wake_pub() noexcept {
+  // Kernel thread, end of emit: a system call only when dds-pub waits on the futex (not
+  // while it sleeps to the deadline, nor while it is still publishing). The CPU (sched_getcpu
+  // reads the rseq area here, no system call) and the next deadline are published first.
+  void wake_pub(const kernel::TickContext& ctx) noexcept {
+    if (cfg.publisher_cpu == PublisherCpu::kKernel) {
+      const int32_t cpu = sched_getcpu();
+      if (cpu != emit_cpu) {
+        emit_cpu = cpu;
+        kernel_cpu.store(cpu, std::memory_order_relaxed);
+      }
+      next_deadline_ns.store(ctx.deadline_ns != 0 ? ctx.deadline_ns + ctx.dt_ns : 0, std::memory_order_relaxed);
+    }
     wake_seq.fetch_add(1, std::memory_order_seq_cst);
     if (pub_waiting.load(std::memory_order_seq_cst) != 0) {
       wake_calls.fetch_add(1, std::memory_order_relaxed);
@@ -455,7 +524,7 @@ void Bridge::emit(const kernel::TickContext& ctx) noexcept {
     m.health_ring.push(m.health_scratch);
     ++m.handed_off[idx(Topic::kHealth)];
   }
-  m.wake_pub();
+  m.wake_pub(ctx);
 }
 
 void Bridge::poll(uint64_t /*tick*/, int64_t /*sim_time_ns*/, kernel::InputBatch& batch) noexcept {
@@ -492,6 +561,9 @@ BridgeStats Bridge::stats() const noexcept {
   }
   s.write_errors = m.write_errors.load(std::memory_order_relaxed);
   s.pub_wakes = m.wake_calls.load(std::memory_order_relaxed);
+  s.pub_released = m.pub_released.load(std::memory_order_relaxed);
+  s.pub_repins = m.pub_repins.load(std::memory_order_relaxed);
+  s.pub_cpu = m.pub_cpu.load(std::memory_order_relaxed);
   s.control_received = m.control_received.load(std::memory_order_relaxed);
   s.control_dropped = m.control_dropped.load(std::memory_order_relaxed);
   s.control_delivered = m.control_delivered.load(std::memory_order_relaxed);

@@ -91,7 +91,11 @@ struct BridgeStats {
   std::array<uint64_t, kTopicCount> written{};      // dds_write calls that succeeded
   std::array<uint64_t, kTopicCount> ring_dropped{}; // overwritten before dds-pub took them
   uint64_t write_errors = 0;
-  uint64_t pub_wakes = 0;          // emits that woke dds-pub (a system call); the rest found it awake
+  // How dds-pub was released each tick (publisher_cpu = kernel: ideally every tick released).
+  uint64_t pub_wakes = 0;      // emits that woke dds-pub (a FUTEX_WAKE system call: the fallback)
+  uint64_t pub_released = 0;   // dds-pub woke at the kernel's deadline and found new samples
+  uint64_t pub_repins = 0;     // dds-pub moved to the CPU the kernel thread moved to
+  int32_t pub_cpu = -1;        // the CPU dds-pub is pinned to now (-1: none, publisher_cpu = any)
   uint64_t control_received = 0;   // ControlInput samples offered to Keel's reader
   uint64_t control_dropped = 0;    // lost: a publisher over its share, or ring full
   uint64_t control_delivered = 0;  // handed to the kernel as kControlInput

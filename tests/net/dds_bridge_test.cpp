@@ -4,12 +4,16 @@
 // 10,000 ticks with DDS attached, and the QoS is the documented one.
 #include <CppUTest/TestHarness.h>
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <bit>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -482,6 +486,132 @@ TEST(DdsBridge, KernelThreadDoesNotAllocateOver10000TicksWithDdsAttached) {
   rig.bridge->stop();
   CHECK(rig.bridge->stats().written[static_cast<size_t>(Topic::kVehicleState)] > 0);
   LONGS_EQUAL(1'000, rig.bridge->stats().handed_off[static_cast<size_t>(Topic::kSonarWaterfall)]);  // rows attached too
+}
+
+// Records the CPU each tick ran on, and from tick `move_at` on pins the kernel thread to
+// CPU `move_to` (in arbitrate, before the bridge's emit of that tick).
+class CpuProbe final : public kernel::Component {
+ public:
+  CpuProbe(uint64_t move_at, int move_to) : move_at_(move_at), move_to_(move_to) {}
+  [[nodiscard]] std::string_view name() const noexcept override { return "cpu-probe"; }
+  void arbitrate(const kernel::TickContext& ctx) noexcept override {
+    if (ctx.tick == 0 || ctx.tick == move_at_) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(static_cast<size_t>(ctx.tick == 0 ? 0 : move_to_), &set);
+      pinned_ = pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0 && pinned_;
+    }
+  }
+  void emit(const kernel::TickContext& ctx) noexcept override {
+    last_cpu = sched_getcpu();
+    if (ctx.deadline_ns == 0) ++no_deadline;
+  }
+  int last_cpu = -1;
+  uint64_t no_deadline = 0;
+  [[nodiscard]] bool pinned() const noexcept { return pinned_; }
+
+ private:
+  uint64_t move_at_;
+  int move_to_;
+  bool pinned_ = true;
+};
+
+// A live kernel (the monotonic clock, real deadlines) with the bridge, run on its own thread
+// in SCHED_FIFO 50 when permitted, as keel run's kernel thread.
+struct PacedRun {
+  kernel::MonotonicClock clock;
+  kernel::KernelConfig kc;
+  std::unique_ptr<kernel::Kernel> k;
+  kernel::OwnShip own;
+  std::unique_ptr<FakeVehicle> vehicle;
+  std::unique_ptr<CpuProbe> probe;
+  std::unique_ptr<Bridge> bridge;
+  bool fifo = false;
+
+  PacedRun(uint64_t ticks, uint64_t move_at, int move_to) {
+    kc.rate_hz = 100;
+    kc.max_ticks = ticks;
+    k = std::make_unique<kernel::Kernel>(kc, clock);
+    vehicle = std::make_unique<FakeVehicle>(own);
+    probe = std::make_unique<CpuProbe>(move_at, move_to);
+    DdsConfig cfg;
+    cfg.domain_id = test_domain();
+    Feeds feeds;
+    feeds.ownship = &own;
+    feeds.kernel = k.get();
+    std::string err;
+    bridge = Bridge::create(cfg, feeds, kc.rate_hz, err);
+    if (!bridge) FAIL(err.c_str());
+    k->add_component(vehicle.get());
+    k->add_component(probe.get());
+    k->add_component(bridge.get());
+    k->freeze();
+  }
+  void run() {
+    std::atomic<bool> stop{false};
+    std::thread t([&] {
+      sched_param sp{};
+      sp.sched_priority = 50;
+      fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+      k->run(stop);
+    });
+    t.join();
+    bridge->stop();
+  }
+};
+
+// publisher_cpu = kernel (the default): dds-pub sleeps to the kernel's next deadline on the
+// kernel thread's CPU, so emit finds it asleep on the timer, not on the futex, and makes no
+// FUTEX_WAKE (before: one system call every tick); every tick's VehicleState is written.
+TEST(DdsBridge, PacedAtRealDeadlinesDdsPubIsReleasedByTheDeadlineNotWokenByEmit) {
+  PacedRun r(100, 1'000, 0);
+  r.run();
+  const auto s = r.bridge->stats();
+  LONGS_EQUAL(100, r.k->ticks());
+  LONGS_EQUAL(0, r.probe->no_deadline);  // every tick had its wall deadline
+  LONGS_EQUAL(100, s.written[static_cast<size_t>(Topic::kVehicleState)]);
+  LONGS_EQUAL(0, s.ring_dropped[static_cast<size_t>(Topic::kVehicleState)]);
+  CHECK(r.probe->pinned());
+  LONGS_EQUAL(r.probe->last_cpu, s.pub_cpu);  // dds-pub runs on the kernel thread's CPU
+  if (r.fifo) {
+    // The first tick wakes it (no deadline known yet); a stray early release may fall back.
+    CHECK_TEXT(s.pub_wakes <= 5, ("pub_wakes " + std::to_string(s.pub_wakes) + " of 100 ticks").c_str());
+    CHECK_TEXT(s.pub_released >= 90, ("pub_released " + std::to_string(s.pub_released)).c_str());
+  } else {
+    std::printf("\n  (SCHED_FIFO refused: released %llu, woken %llu of 100 ticks; not checked)\n",
+                static_cast<unsigned long long>(s.pub_released), static_cast<unsigned long long>(s.pub_wakes));
+    CHECK(s.pub_released + s.pub_wakes >= 1);
+  }
+}
+
+// dds-pub re-pins itself when the kernel thread moves: the CPU emit reports is followed.
+TEST(DdsBridge, DdsPubFollowsTheKernelThreadToAnotherCpu) {
+  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  const int to = cpus > 1 ? 1 : 0;
+  PacedRun r(60, 30, to);
+  r.run();
+  const auto s = r.bridge->stats();
+  CHECK(r.probe->pinned());
+  LONGS_EQUAL(to, r.probe->last_cpu);
+  LONGS_EQUAL(to, s.pub_cpu);
+  CHECK(s.pub_repins >= (to == 1 ? 2u : 1u));  // to CPU 0 at the start, then to CPU 1
+  LONGS_EQUAL(60, s.written[static_cast<size_t>(Topic::kVehicleState)]);
+}
+
+// A simulated clock has no wall deadline: dds-pub is never released by a timer and falls
+// back to emit's futex wake, and no sample is missed.
+TEST(DdsBridge, WithASimulatedClockDdsPubFallsBackToTheWakeAndMissesNothing) {
+  Rig rig;
+  for (uint64_t i = 0; i < 30; ++i) {
+    rig.k->run_one_tick();
+    CHECK_TEXT(wait_until([&] { return rig.bridge->stats().written[0] == i + 1; }, std::chrono::seconds(10)),
+               ("VehicleState of tick " + std::to_string(i) + " not written within 10 s").c_str());
+  }
+  rig.bridge->stop();
+  const auto s = rig.bridge->stats();
+  LONGS_EQUAL(30, s.written[static_cast<size_t>(Topic::kVehicleState)]);
+  LONGS_EQUAL(0, s.pub_released);
+  CHECK(s.pub_wakes >= 1 && s.pub_wakes <= 30);
 }
 
 TEST(DdsBridge, MasterStateIsPublishedOnChangeAndAtItsRate) {

@@ -2,12 +2,14 @@
 // bridge and its I/O threads running): VehicleState fill + LatestRing push + the eventfd
 // wake, with the 1 Hz health sample folded in at its real period (every 50th tick).
 // Beside it, its parts: the fill alone, and the eventfd write alone.
-// BM_DdsEmitPaced: the same at a tick's pace (dds-pub asleep at each emit, as in keel run at
-// 50 Hz) with 1,000 DIS remote entities (/1; /0: none) (64 handed off a tick, DRM(R,V,W)), on the kernel
+// BM_DdsEmitPaced: the same at a tick's pace, at real deadlines with dds-pub released as in
+// keel run, with 1,000 DIS remote entities (/1; /0: none) (64 handed off a tick, DRM(R,V,W)), on the kernel
 // thread's CPU clock; its floor, BM_DdsFloorRingCopyPerTick, is copying the same samples into
 // rings and nothing else (issue 16 item 4: the kernel thread's share of DDS down to that).
 #include <benchmark/benchmark.h>
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
@@ -113,7 +115,12 @@ struct RemoteTable {
   net::dis::EntityTable table;
 };
 
-void BM_DdsEmitPaced(benchmark::State& state) {
+// The kernel thread's side of keel run, paced at real deadlines: the benchmark thread sleeps
+// to t0 + i·dt with clock_nanosleep(TIMER_ABSTIME) like Kernel::run, in SCHED_FIFO 50 when
+// permitted (keel run's [realtime] default), and hands emit the slot's wall deadline, so
+// dds-pub is released as in keel run (publisher_cpu = kernel: on this thread's CPU, by the
+// same timer; any: a futex wake from emit). dt 2 ms: dds-pub drains between ticks.
+void paced_emit(benchmark::State& state, net::dds::PublisherCpu where) {
   kernel::SimClock clock;
   kernel::KernelConfig kc;
   kernel::Kernel k(kc, clock);
@@ -122,6 +129,7 @@ void BM_DdsEmitPaced(benchmark::State& state) {
   RemoteTable rt;
   net::dds::DdsConfig cfg;
   cfg.domain_id = bench_domain();
+  cfg.publisher_cpu = where;
   net::dds::Feeds feeds;
   feeds.ownship = &own;
   feeds.kernel = &k;
@@ -133,27 +141,51 @@ void BM_DdsEmitPaced(benchmark::State& state) {
     return;
   }
   bridge->freeze();
+  int policy = 0;
+  sched_param old_sp{};
+  (void)pthread_getschedparam(pthread_self(), &policy, &old_sp);
+  sched_param sp{};
+  sp.sched_priority = 50;
+  const bool fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+  kernel::MonotonicClock wall;
+  constexpr int64_t kDt_ns = 2'000'000;
   kernel::TickContext ctx;
+  ctx.dt_ns = kDt_ns;
+  int64_t deadline = wall.now_ns() + kDt_ns;
   for (auto _ : state) {
     state.PauseTiming();
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // dds-pub drains and sleeps
+    while (!wall.sleep_until_ns(deadline)) {
+    }
     state.ResumeTiming();
+    ctx.deadline_ns = deadline;
     const int64_t c0 = thread_cpu_ns();
     bridge->emit(ctx);
     const int64_t c1 = thread_cpu_ns();
     state.SetIterationTime(static_cast<double>(c1 - c0) * 1e-9);
     ++ctx.tick;
     ctx.sim_time_ns += 20'000'000;
+    deadline += kDt_ns;
+    if (deadline < wall.now_ns()) deadline = wall.now_ns() + kDt_ns;  // Pause/Resume overran a slot
   }
+  (void)pthread_setschedparam(pthread_self(), policy, &old_sp);
   bridge->stop();
   const auto s = bridge->stats();
+  const auto n = static_cast<double>(state.iterations());
   state.counters["remote_handed_off_per_tick"] =
-      static_cast<double>(s.handed_off[static_cast<size_t>(net::dds::Topic::kRemoteEntities)]) /
-      static_cast<double>(state.iterations());
+      static_cast<double>(s.handed_off[static_cast<size_t>(net::dds::Topic::kRemoteEntities)]) / n;
   state.counters["ring_dropped"] = static_cast<double>(s.ring_dropped[0] + s.ring_dropped[2]);
-  state.counters["wakes_per_tick"] = static_cast<double>(s.pub_wakes) / static_cast<double>(state.iterations());
+  state.counters["written_per_tick"] = static_cast<double>(s.written[0]) / n;
+  state.counters["wakes_per_tick"] = static_cast<double>(s.pub_wakes) / n;
+  state.counters["released_per_tick"] = static_cast<double>(s.pub_released) / n;
+  state.counters["fifo"] = fifo ? 1 : 0;
 }
+
+void BM_DdsEmitPaced(benchmark::State& state) { paced_emit(state, net::dds::PublisherCpu::kKernel); }
 BENCHMARK(BM_DdsEmitPaced)->Arg(1)->Arg(0)->UseManualTime()->Iterations(400);  // 1: with the remotes
+
+// The same with [dds] publisher_cpu = "any": dds-pub anywhere, a futex wake from every emit.
+void BM_DdsEmitPacedAnyCpu(benchmark::State& state) { paced_emit(state, net::dds::PublisherCpu::kAny); }
+BENCHMARK(BM_DdsEmitPacedAnyCpu)->Arg(1)->UseManualTime()->Iterations(400);
 
 // The floor: a VehicleState and 64 remote entity records copied (plain copies of the table's
 // stored fields) into rings of the bridge's sizes, on the same CPU clock.
