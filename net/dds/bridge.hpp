@@ -4,15 +4,31 @@
 // Contract
 //  - Configure (create): participant, topics, writers and the ControlInput reader (may
 //    allocate, may fail: the error names the topic and Cyclone's return code).
-//  - freeze(): starts two I/O threads. "dds-pub" waits on a futex, pops the hand-off
-//    rings and calls dds_write / dds_dispose (Cyclone allocates there, which is why
-//    it is not the kernel thread). "dds-sub" waits on a waitset for ControlInput samples,
-//    encodes each as raw bytes (net/dds/control_wire.hpp) into an SPSC ring.
+//  - freeze(): starts two I/O threads. "dds-pub" pops the hand-off rings and calls
+//    dds_write / dds_dispose (Cyclone allocates there, which is why it is not the kernel
+//    thread). "dds-sub" waits on a waitset for ControlInput samples, encodes each as raw
+//    bytes (net/dds/control_wire.hpp) into an SPSC ring.
 //  - emit (kernel thread, every tick, last component): copies the feeds into fixed-size
 //    samples and pushes them into kernel::LatestRing rings (a full ring overwrites the
-//    oldest sample and counts it), then wakes dds-pub: a FUTEX_WAKE only when dds-pub
-//    waits (no system call while it is still publishing). Remote entities are copied as
-//    they are stored (their orientation is dead-reckoned by dds-pub, not here).
+//    oldest sample and counts it), stores the kernel thread's CPU (sched_getcpu: glibc's
+//    rseq area, no system call) and the next tick's wall deadline (TickContext::deadline_ns
+//    + dt; 0 with a simulated clock), bumps the futex word, and makes a FUTEX_WAKE only when
+//    dds-pub waits on the futex. Remote entities are copied as they are stored (their
+//    orientation is dead-reckoned by dds-pub, not here).
+//  - Where dds-pub runs ([dds] publisher_cpu). "kernel" (default): on the kernel thread's
+//    CPU (pinned at start to [realtime] cpu when set, re-pinned whenever emit reports a new
+//    CPU), below it (CFS against the kernel thread's SCHED_FIFO), timer slack 1 ns. After
+//    publishing it sleeps to the kernel's next deadline (FUTEX_WAIT_BITSET, absolute
+//    CLOCK_MONOTONIC, on the futex word: an emit meanwhile returns it at once, stop() wakes
+//    it): one timer interrupt releases both, the FIFO kernel thread runs its tick first and
+//    dds-pub finds its samples (BridgeStats::pub_released): emit makes no system call and
+//    sends no inter-processor interrupt. If it finds nothing new (no deadline known, the
+//    kernel on another CPU, an overrun, FIFO refused) it waits on the futex and emit wakes
+//    it (pub_wakes: the fallback). The cost: dds_write's work shares the kernel's CPU (at
+//    50 Hz a few per cent; at 1 kHz with many remotes a large share of it, still below the
+//    kernel thread). "any": dds-pub wherever the scheduler puts it, woken by emit every
+//    tick (a system call, and an IPI to another CPU): for a kernel CPU isolated from all
+//    other work.
 //    VehicleState every tick; KernelHealth
 //    at health_hz; remote entities round-robin, remote_entities_per_tick per tick.
 //    No allocation, no lock, no Cyclone call. The master state arrives in its own ring
