@@ -2,6 +2,7 @@
 // simulated time, so overruns, lateness and skipped slots are exact (no sleeps, no wall clock).
 #include <CppUTest/TestHarness.h>
 
+#include <array>
 #include <atomic>
 #include <map>
 #include <memory>
@@ -287,4 +288,61 @@ TEST(KernelLoop, SampledTickCpuNeverExceedsTheTicksWallTime) {
   LONGS_EQUAL(3, s.cpu_samples);
   CHECK(s.max_tick_cpu_ns >= kMs / 5);
   CHECK(s.max_tick_cpu_ns <= s.max_tick_ns);
+}
+
+namespace {
+// Records each tick's TickContext::deadline_ns and the clock at its emit.
+class DeadlineRecorder final : public Component {
+ public:
+  explicit DeadlineRecorder(Clock& c) : clock_(c) {}
+  std::string_view name() const noexcept override { return "deadlines"; }
+  void emit(const TickContext& ctx) noexcept override {
+    if (n < deadlines.size()) {
+      deadlines[n] = ctx.deadline_ns;
+      at[n] = clock_.now_ns();
+      ++n;
+    }
+  }
+  std::array<int64_t, 64> deadlines{}, at{};
+  size_t n = 0;
+
+ private:
+  Clock& clock_;
+};
+}  // namespace
+
+// Components get the slot's wall deadline (t0 + slot·dt) on a real clock, so an I/O thread
+// can sleep to the next one (the DDS publisher); never with a simulated clock, nor in
+// run_one_tick, where there is no wall schedule.
+TEST(KernelLoop, TickContextCarriesTheSlotsWallDeadlineOnARealClockOnly) {
+  MonotonicClock wall;
+  KernelConfig cfg;
+  cfg.rate_hz = 1000;
+  cfg.max_ticks = 20;
+  Kernel k(cfg, wall);
+  DeadlineRecorder rec(wall);
+  k.add_component(&rec);
+  k.freeze();
+  std::atomic<bool> stop{false};
+  k.run(stop);
+  LONGS_EQUAL(20, rec.n);
+  for (size_t i = 0; i < rec.n; ++i) {
+    CHECK(rec.deadlines[i] > 0);
+    CHECK(rec.deadlines[i] <= rec.at[i]);  // a tick runs at or after its deadline
+    if (i > 0) {  // on the grid: whole periods apart (slots skipped under load stay on it)
+      const int64_t gap = rec.deadlines[i] - rec.deadlines[i - 1];
+      CHECK(gap >= kMs && gap % kMs == 0);
+    }
+  }
+  k.run_one_tick();
+  LONGS_EQUAL(0, rec.deadlines[20]);
+
+  SimClock sim(1'000 * kMs);
+  Kernel ks(cfg, sim);
+  DeadlineRecorder srec(sim);
+  ks.add_component(&srec);
+  ks.freeze();
+  ks.run(stop);
+  LONGS_EQUAL(20, srec.n);
+  for (size_t i = 0; i < srec.n; ++i) LONGS_EQUAL(0, srec.deadlines[i]);
 }
