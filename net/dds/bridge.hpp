@@ -15,6 +15,14 @@
 //    + dt; 0 with a simulated clock), bumps the futex word, and makes a FUTEX_WAKE only when
 //    dds-pub waits on the futex. Remote entities are copied as they are stored (their
 //    orientation is dead-reckoned by dds-pub, not here).
+//    VehicleState every tick; KernelHealth
+//    at health_hz; remote entities round-robin, remote_entities_per_tick per tick.
+//    No allocation, no lock, no Cyclone call (and with publisher_cpu = kernel no system
+//    call in the steady state). The master state arrives in its own ring
+//    from the crew arbiter; dds-pub publishes it when control_generation changes and at
+//    master_state_hz (by simulated time, so the rate follows the model, not the wall).
+//    Sonar waterfall rows arrive the same way, in a ring the sensors component pushes at
+//    each row (SensorsComponent::add_waterfall_reader); dds-pub publishes every row.
 //  - Where dds-pub runs ([dds] publisher_cpu). "kernel" (default): on the kernel thread's
 //    CPU (pinned at start to [realtime] cpu when set, re-pinned whenever emit reports a new
 //    CPU), below it (CFS against the kernel thread's SCHED_FIFO), timer slack 1 ns. After
@@ -24,18 +32,11 @@
 //    dds-pub finds its samples (BridgeStats::pub_released): emit makes no system call and
 //    sends no inter-processor interrupt. If it finds nothing new (no deadline known, the
 //    kernel on another CPU, an overrun, FIFO refused) it waits on the futex and emit wakes
-//    it (pub_wakes: the fallback). The cost: dds_write's work shares the kernel's CPU (at
-//    50 Hz a few per cent; at 1 kHz with many remotes a large share of it, still below the
-//    kernel thread). "any": dds-pub wherever the scheduler puts it, woken by emit every
-//    tick (a system call, and an IPI to another CPU): for a kernel CPU isolated from all
-//    other work.
-//    VehicleState every tick; KernelHealth
-//    at health_hz; remote entities round-robin, remote_entities_per_tick per tick.
-//    No allocation, no lock, no Cyclone call. The master state arrives in its own ring
-//    from the crew arbiter; dds-pub publishes it when control_generation changes and at
-//    master_state_hz (by simulated time, so the rate follows the model, not the wall).
-//    Sonar waterfall rows arrive the same way, in a ring the sensors component pushes at
-//    each row (SensorsComponent::add_waterfall_reader); dds-pub publishes every row.
+//    it (pub_wakes: the fallback). The cost: dds_write's work shares the kernel's CPU,
+//    below the kernel thread (about 9 % of it at 1 kHz with 64 remote samples a tick, and a
+//    longer lateness tail there: net/dds/README.md). "any": dds-pub wherever the scheduler
+//    puts it, woken by emit every tick (a system call, and an IPI to another CPU): for a
+//    kernel CPU isolated from all other work.
 //  - poll (kernel thread, drain phase, as a kernel::InputSource): moves received
 //    ControlInput bytes into the tick's batch as kControlInput inputs, logged and then
 //    decoded in the kernel thread by crew like every other input. A full batch leaves
