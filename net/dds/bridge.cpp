@@ -272,7 +272,14 @@ struct Bridge::Impl {
       }
       if (next > 0) {
         futex_wait_until(wake_seq, seen, next);
-        const uint32_t now = wake_seq.load(std::memory_order_seq_cst);
+        uint32_t now = wake_seq.load(std::memory_order_seq_cst);
+        if (now == seen) {
+          // Released before the tick: the kernel thread is not SCHED_FIFO (both threads
+          // woke on the same timer and this one ran first), or it is elsewhere. Let it run
+          // its tick on this CPU first; with nothing else runnable here this returns at once.
+          (void)sched_yield();
+          now = wake_seq.load(std::memory_order_seq_cst);
+        }
         if (now != seen) {
           pub_released.fetch_add(1, std::memory_order_relaxed);
           seen = now;

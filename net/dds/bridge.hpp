@@ -30,7 +30,8 @@
 //    CLOCK_MONOTONIC, on the futex word: an emit meanwhile returns it at once, stop() wakes
 //    it): one timer interrupt releases both, the FIFO kernel thread runs its tick first and
 //    dds-pub finds its samples (BridgeStats::pub_released): emit makes no system call and
-//    sends no inter-processor interrupt. If it finds nothing new (no deadline known, the
+//    sends no inter-processor interrupt. Released before the tick (the kernel thread not
+//    FIFO), it yields once so the tick runs first. If it still finds nothing new (no deadline known, the
 //    kernel on another CPU, an overrun, FIFO refused) it waits on the futex and emit wakes
 //    it (pub_wakes: the fallback). The cost: dds_write's work shares the kernel's CPU,
 //    below the kernel thread (about 9 % of it at 1 kHz with 64 remote samples a tick, and a
