@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
-# Real-time cost of DDS (issue 16 item 3): `keel run` at 50 Hz with DDS on, for
-# KEEL_DDS_RT_SECONDS (default 60), beside cyclictest at the same rate and priority and a
-# `keel run --no-dds` (its own DIS port), all three at the same time: wake-up lateness
-# p50/p99/max of each, and the emit phase's maximum and mean with and without DDS.
-# Target: keel's lateness with DDS <= 1.5 x cyclictest's (p99; p50 and max beside it).
+# Real-time cost of DDS (issue 16 item 3): `keel run` at 50 Hz with DDS on beside cyclictest
+# at the same rate and priority on the same CPU, and a `keel run --no-dds` (its own DIS port)
+# beside a second cyclictest on the other CPU, all four at the same time, in
+# KEEL_DDS_RT_ROUNDS rounds (default 3) that together last KEEL_DDS_RT_SECONDS (default 60);
+# the CPUs swap roles each round. Per round: wake-up lateness p50/p99/max of each, and the
+# emit phase's maximum and mean with and without DDS.
+# Why pairs on one CPU and rounds: on a virtual machine one vCPU can be much noisier than
+# the other for seconds at a time (host load, device interrupts), so a p99 measured on
+# whichever CPU each process happened to sleep on compares the CPUs, not the loops.
+# Target: keel's p99 lateness with DDS <= 1.5 x cyclictest's on the same CPU at the same
+# time (the median of the rounds' ratios; every round's figures in the note).
 # In a private network namespace when the host allows it (no other session's DIS or DDS
 # traffic reaches these processes; loopback only either way).
 # Writes $KEEL_BUILD/bench/dds_rt.json (the format of build/bench/results.json) and prints
@@ -20,64 +26,111 @@ rm -f "$out/dds_rt.json"  # no stale figures: results.py notes a missing file
 tmp=$(mktemp -d /tmp/keel-dds-rt-bench.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 secs=${KEEL_DDS_RT_SECONDS:-60}
+rounds=${KEEL_DDS_RT_ROUNDS:-3}
+((rounds >= 1)) || rounds=1
+round_secs=$(((secs + rounds - 1) / rounds))
 rate=50
 interval_us=$((1000000 / rate))
+ncpu=$(nproc)
 
-"$bin/keel" run --rate "$rate" --duration "$secs" --quiet --dds >"$tmp/dds.json" 2>"$tmp/dds.err" &
-kd=$!
-"$bin/keel" run --rate "$rate" --duration "$secs" --quiet --no-dds --dis 127.0.0.1:3001 \
-  >"$tmp/nodds.json" 2>"$tmp/nodds.err" &
-kn=$!
-cyclictest -t1 -p50 -m -q -i"$interval_us" -D"$secs" -h 100000 >"$tmp/cyc.out" 2>"$tmp/cyc.err" &
-cy=$!
-wait "$kd" "$kn" "$cy"
-/usr/bin/python3 - "$tmp/dds.json" "$tmp/nodds.json" "$tmp/cyc.out" "$out/dds_rt.json" "$secs" "$rate" "$root/tools/bench" <<'PY'
-import json, os, sys
-dds_p, nodds_p, cyc_p, out_p, secs, rate, bench_dir = sys.argv[1:]
+for ((r = 0; r < rounds; r++)); do
+  a=$((r % ncpu)) b=$(((r + 1) % ncpu))
+  printf '[realtime]\ncpu = %d\n' "$a" >"$tmp/cpu-dds.toml"
+  printf '[realtime]\ncpu = %d\n' "$b" >"$tmp/cpu-nodds.toml"
+  "$bin/keel" run --config "$tmp/cpu-dds.toml" --rate "$rate" --duration "$round_secs" --quiet --dds \
+    >"$tmp/dds.$r.json" 2>"$tmp/dds.$r.err" &
+  kd=$!
+  "$bin/keel" run --config "$tmp/cpu-nodds.toml" --rate "$rate" --duration "$round_secs" --quiet --no-dds \
+    --dis 127.0.0.1:3001 >"$tmp/nodds.$r.json" 2>"$tmp/nodds.$r.err" &
+  kn=$!
+  cyclictest -t1 -a"$a" -p50 -m -q -i"$interval_us" -D"$round_secs" -h 100000 >"$tmp/cyc.$r.out" 2>"$tmp/cyc.$r.err" &
+  ca=$!
+  cyclictest -t1 -a"$b" -p50 -m -q -i"$interval_us" -D"$round_secs" -h 100000 >"$tmp/cycb.$r.out" 2>"$tmp/cycb.$r.err" &
+  cb=$!
+  wait "$kd" "$kn" "$ca" "$cb"
+  echo "$a $b" >"$tmp/cpus.$r"
+done
+/usr/bin/python3 - "$tmp" "$rounds" "$out/dds_rt.json" "$secs" "$round_secs" "$rate" "$root/tools/bench" <<'PY'
+import json, statistics, sys
+tmp, rounds, out_p, secs, round_secs, rate, bench_dir = sys.argv[1:]
+rounds = int(rounds)
 sys.path.insert(0, bench_dir)
 from results import cyclictest_hist  # one parser of cyclictest's histogram
 load = [float(x) for x in open("/proc/loadavg").read().split()[:3]]
 
 def summary(path):
-    lines = open(path).read().strip().splitlines()
-    return json.loads(lines[-1]) if lines else {}
+    try:
+        lines = open(path).read().strip().splitlines()
+        return json.loads(lines[-1]) if lines else {}
+    except (OSError, ValueError):
+        return {}
 
-d, nd, c = summary(dds_p), summary(nodds_p), cyclictest_hist(open(cyc_p).read())
-if not d.get("lateness_us") or not c:
-    print("dds_rt_bench: incomplete (keel run with DDS or cyclictest produced no figures)")
-    sys.exit(0)
-L, E = d["lateness_us"], d["phase_time"]["emit"]
-NL = nd.get("lateness_us", {})
-NE = nd.get("phase_time", {}).get("emit", {})
-print(f"{'case (' + secs + ' s at ' + rate + ' Hz, same time)':40s} {'p50 us':>8s} {'p99 us':>8s} {'max us':>8s}"
-      f" {'emit max us':>12s} {'emit mean us':>13s}")
-print(f"{'cyclictest -p50 (peer)':40s} {c['p50']:8d} {c['p99']:8d} {c['max']:8d}")
-print(f"{'keel run, DDS on':40s} {L['p50']:8d} {L['p99']:8d} {L['max']:8d} {E['max_us']:12.1f} {E['mean_us']:13.2f}")
-if NL:
-    print(f"{'keel run --no-dds':40s} {NL['p50']:8d} {NL['p99']:8d} {NL['max']:8d} {NE['max_us']:12.1f}"
-          f" {NE['mean_us']:13.2f}")
+def hist(path):
+    try:
+        return cyclictest_hist(open(path).read())
+    except OSError:
+        return {}
+
 ratio = lambda a, b: a / b if b else None
-r50, r99, rmax = ratio(L["p50"], c["p50"]), ratio(L["p99"], c["p99"]), ratio(L["max"], c["max"])
 fmt = lambda x: "-" if x is None else f"{x:.2f}"
-print(f"keel DDS on / cyclictest lateness: p50 {fmt(r50)}, p99 {fmt(r99)}, max {fmt(rmax)}; load {load}")
-rt = d.get("realtime", {})
-note_rt = f"keel fifo {rt.get('fifo')}, memory_locked {rt.get('memory_locked')}"
+print(f"{'case (' + rate + ' Hz, ' + round_secs + ' s a round, same time)':44s} {'p50 us':>7s} {'p99 us':>7s}"
+      f" {'max us':>7s} {'emit max':>9s} {'emit mean':>10s} {'p99 / cyclictest':>17s}")
+rows, r99s, n99s, emit_max, emit_mean, nemit_max, nemit_mean, cpu_emit, ncpu_emit = [], [], [], [], [], [], [], [], []
+fifo = locked = pinned = True
+for r in range(rounds):
+    a, b = open(f"{tmp}/cpus.{r}").read().split()
+    d, nd = summary(f"{tmp}/dds.{r}.json"), summary(f"{tmp}/nodds.{r}.json")
+    c, cb = hist(f"{tmp}/cyc.{r}.out"), hist(f"{tmp}/cycb.{r}.out")
+    if not d.get("lateness_us") or not c:
+        print(f"round {r}: incomplete (keel run with DDS or its cyclictest produced no figures)")
+        continue
+    L, E = d["lateness_us"], d["phase_time"]["emit"]
+    rt = d.get("realtime", {})
+    fifo, locked, pinned = fifo and rt.get("fifo"), locked and rt.get("memory_locked"), pinned and rt.get("pinned")
+    r99 = ratio(L["p99"], c["p99"])
+    r99s.append(r99)
+    emit_max.append(E["max_us"]); emit_mean.append(E["mean_us"]); cpu_emit.append(d["phase_cpu"]["emit"]["mean_us"])
+    print(f"{'round ' + str(r) + ' CPU ' + a + ': cyclictest -p50':44s} {c['p50']:7d} {c['p99']:7d} {c['max']:7d}")
+    print(f"{'round ' + str(r) + ' CPU ' + a + ': keel run, DDS on':44s} {L['p50']:7d} {L['p99']:7d} {L['max']:7d}"
+          f" {E['max_us']:9.1f} {E['mean_us']:10.2f} {fmt(r99):>17s}")
+    row = f"r{r} cpu{a}: keel {L['p50']}/{L['p99']}/{L['max']} cyclictest {c['p50']}/{c['p99']}/{c['max']} ({fmt(r99)})"
+    NL = nd.get("lateness_us", {})
+    if NL and cb:
+        NE = nd["phase_time"]["emit"]
+        n99 = ratio(NL["p99"], cb["p99"])
+        n99s.append(n99)
+        nemit_max.append(NE["max_us"]); nemit_mean.append(NE["mean_us"]); ncpu_emit.append(nd["phase_cpu"]["emit"]["mean_us"])
+        print(f"{'round ' + str(r) + ' CPU ' + b + ': cyclictest -p50':44s} {cb['p50']:7d} {cb['p99']:7d} {cb['max']:7d}")
+        print(f"{'round ' + str(r) + ' CPU ' + b + ': keel run --no-dds':44s} {NL['p50']:7d} {NL['p99']:7d} {NL['max']:7d}"
+              f" {NE['max_us']:9.1f} {NE['mean_us']:10.2f} {fmt(n99):>17s}")
+        row += f"; cpu{b}: --no-dds {NL['p50']}/{NL['p99']}/{NL['max']} cyclictest {cb['p50']}/{cb['p99']}/{cb['max']} ({fmt(n99)})"
+    rows.append(row)
+if not r99s:
+    print("dds_rt_bench: incomplete (no round produced figures)")
+    sys.exit(0)
+med = statistics.median(r99s)
+nmed = statistics.median(n99s) if n99s else None
+print(f"keel DDS on / cyclictest p99 on the same CPU, median of {len(r99s)} rounds: {med:.2f}"
+      f" (--no-dds: {fmt(nmed)}); load {load}")
 rec = {
     "dds_lateness_ratio_vs_cyclictest": {
-        "value": L["p99"], "unit": "us p99 wake-up lateness, keel run 50 Hz DDS on",
-        "floor": {"name": f"cyclictest -p50 -i{1000000 // int(rate)} p99 (same time)", "value": c["p99"]},
-        "ratio": round(r99, 3) if r99 is not None else None, "target": "<= 1.5", "loadavg": load,
-        "note": f"{secs} s; keel p50 {L['p50']} p99 {L['p99']} p999 {L.get('p999')} max {L['max']} us; "
-                f"cyclictest p50 {c['p50']} p99 {c['p99']} max {c['max']} us (ratios p50 {fmt(r50)}, max {fmt(rmax)}); "
-                f"--no-dds at the same time p50 {NL.get('p50')} p99 {NL.get('p99')} max {NL.get('max')} us; {note_rt}"},
+        "value": round(med, 3), "unit": "x, p99 wake-up lateness of keel run 50 Hz DDS on / cyclictest's"
+                                        " (same CPU, same time; median of rounds)",
+        "floor": {"name": f"cyclictest -p50 -i{1000000 // int(rate)} on the same CPU", "value": 1.0},
+        "ratio": round(med, 3), "target": "<= 1.5", "loadavg": load,
+        "note": f"{len(r99s)} rounds of {round_secs} s, p50/p99/max us: " + "; ".join(rows)
+                + f". --no-dds / its cyclictest median {fmt(nmed)}. keel fifo {fifo}, memory_locked {locked},"
+                  f" pinned {pinned}"},
     "dds_emit_max_us": {
-        "value": round(E["max_us"], 1), "unit": "us, emit phase max, keel run 50 Hz DDS on",
+        "value": round(max(emit_max), 1), "unit": "us, emit phase max, keel run 50 Hz DDS on",
         "floor": {"name": "emit phase max of keel run --no-dds (same time)",
-                  "value": round(NE["max_us"], 1) if NE else None},
-        "ratio": round(E["max_us"] / NE["max_us"], 3) if NE.get("max_us") else None, "target": "", "loadavg": load,
-        "note": f"emit mean {E['mean_us']:.2f} us with DDS, {NE.get('mean_us', 0):.2f} us without; "
-                f"emit CPU mean {d['phase_cpu']['emit']['mean_us']:.2f} us with DDS, "
-                f"{nd.get('phase_cpu', {}).get('emit', {}).get('mean_us', 0):.2f} us without (sampled ticks)"},
+                  "value": round(max(nemit_max), 1) if nemit_max else None},
+        "ratio": round(max(emit_max) / max(nemit_max), 3) if nemit_max and max(nemit_max) else None,
+        "target": "", "loadavg": load,
+        "note": f"emit mean {statistics.mean(emit_mean):.2f} us with DDS, "
+                f"{statistics.mean(nemit_mean) if nemit_mean else 0:.2f} us without; emit CPU mean "
+                f"{statistics.mean(cpu_emit):.2f} us with DDS, {statistics.mean(ncpu_emit) if ncpu_emit else 0:.2f}"
+                " us without (sampled ticks)"},
 }
 json.dump(rec, open(out_p, "w"), indent=1)
 print(f"wrote {out_p}")
