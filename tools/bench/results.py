@@ -161,7 +161,7 @@ def main():
 
     # --- Google Benchmark cases and their floors (CPU time, medians of 5) ---------------------
     g = gbench(bin_dir, "BM_Floor|BM_DynamicsSsnRk4Step$|BM_DisEntityState|BM_DisDeadReckon10kEntitiesPerTick/4|"
-                        "BM_CanDecodeAuthPerFrame|BM_Weapons32InFlightTick|BM_DdsEmitPaced/1|BM_DdsFloorRingCopyPerTick")
+                        "BM_CanDecodeAuthPerFrame|BM_Weapons32InFlightTick|BM_DdsEmitPaced/1|BM_DdsEmitPacedAnyCpu/1|BM_DdsFloorRingCopyPerTick")
     def ns(name):
         return g[name]["cpu_ns"] if name in g else None
     swap = ns("BM_FloorByteSwapCopy144")
@@ -179,15 +179,21 @@ def main():
     put("weapons_32_in_flight_tick_us", v / 1e3 if v else None, "us CPU per tick", "the 50 Hz tick budget (20 ms)",
         20000.0, (v / 1e3) / 20000.0 if v else None, "<= 0.05",
         note=f"one weapons step with 32 weapons in flight against 16 contacts; allocs per tick {allocs}")
-    # The kernel thread's share of DDS per tick (issue 16 item 4): Bridge::emit at a tick's pace
-    # (dds-pub asleep), 1,000 remotes, on the thread CPU clock (manual time: real_time here).
+    # The kernel thread's share of DDS per tick (issue 16 item 4): Bridge::emit paced at real
+    # deadlines with dds-pub released as in keel run, 1,000 remotes, on the thread CPU clock
+    # (manual time: real_time here).
     emit = next((b for n, b in g.items() if n.startswith("BM_DdsEmitPaced/1")), None)
     ring = next((b for n, b in g.items() if n.startswith("BM_DdsFloorRingCopyPerTick")), None)
+    anycpu = next((b for n, b in g.items() if n.startswith("BM_DdsEmitPacedAnyCpu/1")), None)
     if emit and ring:
         e_us, r_us = emit["real_time"] / 1e3, ring["real_time"] / 1e3  # manual time is in ns
+        any_us = f"{anycpu['real_time'] / 1e3:.2f}" if anycpu else "not run"
         put("dds_emit_kernel_us", e_us, "us kernel-thread CPU per tick (VehicleState + 64 remotes)",
             "copying the same samples into rings", r_us, e_us / r_us, "<= 1.5",
-            note=f"wakes of dds-pub per tick {emit.get('wakes_per_tick')}; both include two thread CPU clock reads")
+            note=f"paced at real 2 ms deadlines, SCHED_FIFO {emit.get('fifo')}; dds-pub released by the deadline "
+                 f"{emit.get('released_per_tick')} / woken by emit {emit.get('wakes_per_tick')} per tick "
+                 f"(publisher_cpu = kernel; with \"any\", a wake every tick: "
+                 f"{any_us} us); both include two thread CPU clock reads")
     can = g.get("BM_CanDecodeAuthPerFrame/iterations:2000") or next(
         (b for n, b in g.items() if n.startswith("BM_CanDecodeAuthPerFrame")), None)
     cmac = ns("BM_FloorAesCmac16")
