@@ -259,14 +259,18 @@ struct Bridge::Impl {
       if (cfg.kernel_cpu >= 0 && pin_to(cfg.kernel_cpu)) pub_cpu.store(cfg.kernel_cpu, std::memory_order_relaxed);
     }
     uint32_t seen = wake_seq.load(std::memory_order_seq_cst);
+    int32_t tried = cfg.kernel_cpu;  // the last CPU asked for (a refusal is not retried every tick)
     while (!stop.load(std::memory_order_acquire)) {
       drain_rings();  // every sample up to `seen` at least
       int64_t next = 0;
       if (follow) {
         const int32_t cpu = kernel_cpu.load(std::memory_order_relaxed);
-        if (cpu >= 0 && cpu != pub_cpu.load(std::memory_order_relaxed) && pin_to(cpu)) {
-          pub_cpu.store(cpu, std::memory_order_relaxed);
-          pub_repins.fetch_add(1, std::memory_order_relaxed);
+        if (cpu >= 0 && cpu != tried) {
+          tried = cpu;
+          if (pin_to(cpu)) {  // refused (outside this process's CPU set): stays where it is
+            pub_cpu.store(cpu, std::memory_order_relaxed);
+            pub_repins.fetch_add(1, std::memory_order_relaxed);
+          }
         }
         next = next_deadline_ns.load(std::memory_order_relaxed);
       }
