@@ -187,8 +187,10 @@ BENCHMARK(BM_DdsEmitPaced)->Arg(1)->Arg(0)->UseManualTime()->Iterations(400);  /
 void BM_DdsEmitPacedAnyCpu(benchmark::State& state) { paced_emit(state, net::dds::PublisherCpu::kAny); }
 BENCHMARK(BM_DdsEmitPacedAnyCpu)->Arg(1)->UseManualTime()->Iterations(400);
 
-// The floor: a VehicleState and 64 remote entity records copied (plain copies of the table's
-// stored fields) into rings of the bridge's sizes, on the same CPU clock.
+// The floor: a VehicleState and 64 remote entity records copied into rings of the bridge's
+// sizes, on the same CPU clock: the same samples emit hands off (copy_remote: every stored
+// field dds-pub needs, the dead-reckoning terms included, as plain copies), without the
+// bridge's bookkeeping, round robin and release of dds-pub.
 void BM_DdsFloorRingCopyPerTick(benchmark::State& state) {
   RemoteTable rt;
   kernel::OwnShip own;
@@ -208,17 +210,7 @@ void BM_DdsFloorRingCopyPerTick(benchmark::State& state) {
     net::dds::fill_vehicle_state(own, 1, vs);
     vring->push(vs);
     for (int i = 0; i < 64; ++i, next = (next + 1) % rt.table.size()) {
-      const net::dis::RemoteEntity& e = rt.table[next];
-      rr.site = e.id.site;
-      rr.application = e.id.application;
-      rr.entity = e.id.entity;
-      rr.t_update_ns = e.t_update_ns;
-      rr.updates = e.updates;
-      const net::dis::Vec3 p = rt.table.pos_ecef(next), n = rt.table.pos_ned(next);
-      for (Eigen::Index j = 0; j < 3; ++j) {
-        rr.pos_ecef_m[static_cast<size_t>(j)] = p(j);
-        rr.pos_ned_m[static_cast<size_t>(j)] = n(j);
-      }
+      net::dds::copy_remote(rt.table, next, 20'000'000, rr);
       rring->push(rr);
     }
     const int64_t c1 = thread_cpu_ns();
