@@ -479,7 +479,8 @@ std::string summary_json(Topology& topo) {
     j["realtime"] = {{"requested", topo.realtime.has_value()},
                      {"memory_locked", rt.memory_locked},
                      {"fifo", rt.fifo},
-                     {"pinned", rt.pinned}};
+                     {"pinned", rt.pinned},
+                     {"host_interference", rt.host_interference}};
   }
   {
     const hal::MemoryUse mem = hal::memory_use();

@@ -4,9 +4,13 @@
 #include <sched.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <system_error>
 
 namespace keel::hal {
@@ -23,6 +27,70 @@ std::string RealtimeResult::warning() const {
   }
   s += "); deadlines may be missed under load";
   return s;
+}
+
+std::string RealtimeResult::host_warning() const {
+  if (host_interference.empty()) return {};
+  std::string s = "warning: host services delay real-time wake-ups (";
+  for (size_t i = 0; i < host_interference.size(); ++i) {
+    if (i) s += "; ";
+    s += host_interference[i];
+  }
+  s += "); for real-time runs turn them off (docs/realtime-host.md)";
+  return s;
+}
+
+namespace {
+// The first line of a sysfs attribute, at most 64 characters; "" when unreadable.
+std::string attr(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  if (!f || !std::getline(f, line)) return {};
+  if (line.size() > 64) line.resize(64);
+  return line;
+}
+// A kernel identifier as printed by sysfs ([a-z_]+), else "?".
+std::string ident(const std::string& v) {
+  const bool ok = !v.empty() && std::all_of(v.begin(), v.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; });
+  return ok ? v : "?";
+}
+// Numbered subdirectories of `dir` (kdamonds/0, contexts/0, ...), in order.
+std::vector<std::filesystem::path> numbered(const std::filesystem::path& dir) {
+  std::vector<std::pair<unsigned, std::filesystem::path>> v;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    unsigned k = 0;
+    const auto [ptr, err] = std::from_chars(n.data(), n.data() + n.size(), k);
+    if (err == std::errc() && ptr == n.data() + n.size() && it->is_directory(ec)) v.emplace_back(k, it->path());
+  }
+  std::sort(v.begin(), v.end());
+  std::vector<std::filesystem::path> out;
+  out.reserve(v.size());
+  for (auto& e : v) out.push_back(e.second);
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> host_interference(const std::string& sysfs) {
+  std::vector<std::string> found;
+  const std::filesystem::path kd = std::filesystem::path(sysfs) / "kernel/mm/damon/admin/kdamonds";
+  for (const auto& d : numbered(kd)) {
+    if (attr(d / "state") != "on") continue;
+    for (const auto& c : numbered(d / "contexts")) {
+      if (attr(c / "operations") != "paddr") continue;
+      std::string line = "DAMON kdamond " + d.filename().string() + " samples physical memory";
+      const std::string us = attr(c / "monitoring_attrs/intervals/sample_us");
+      uint64_t v = 0;
+      const auto [ptr, err] = std::from_chars(us.data(), us.data() + us.size(), v);
+      if (err == std::errc() && ptr == us.data() + us.size()) line += " every " + std::to_string(v / 1000) + " ms";
+      std::string actions;
+      for (const auto& sc : numbered(c / "schemes")) actions += (actions.empty() ? "" : ",") + ident(attr(sc / "action"));
+      if (!actions.empty()) line += " (schemes: " + actions + ")";
+      found.push_back(line);
+    }
+  }
+  return found;
 }
 
 RealtimeResult lock_memory_early(const RealtimeConfig& cfg) {

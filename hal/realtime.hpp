@@ -20,9 +20,26 @@ struct RealtimeResult {
   bool fifo = false;
   bool pinned = false;
   std::vector<std::string> refused;  // what the host refused, and why
+  // Host services found running that delay a real-time process's wake-ups (see
+  // host_interference); filled by the caller after apply_realtime.
+  std::vector<std::string> host_interference;
   // One line for the log: "" when everything asked for was granted.
   [[nodiscard]] std::string warning() const;
+  // One line for the log: "" when no interfering host service was found.
+  [[nodiscard]] std::string host_warning() const;
 };
+
+// Host services that delay a real-time process's wake-ups, found by reading sysfs (read
+// only, at start; `sysfs` is the mount point, a directory tree in tests). One line each:
+//  - DAMON (mm/damon) kdamonds running with physical-address monitoring ("paddr"): each
+//    sampling interval clears the accessed bit of one page per region through the reverse
+//    map, flushing that page's translation in every process that maps it, memory-locked or
+//    not. Measured on a 2-vCPU PVM guest (DAMON_RECLAIM-like pageout scheme, 500 ms
+//    sampling): keel run's p99 wake-up lateness 1.45-7.9x cyclictest's on the same CPU with
+//    it on, 0.84-1.19x with it off (tools/bench/dds_rt_bench.sh, same minutes).
+// Values from sysfs are not trusted: a name outside [a-z_] prints as "?", a number that
+// does not parse is left out.
+[[nodiscard]] std::vector<std::string> host_interference(const std::string& sysfs = "/sys");
 
 // Applies to the calling thread (call it on the kernel thread before freeze). The memory
 // lock is the process's: when lock_memory_early() already took it (`locked`), it is not

@@ -3,7 +3,7 @@
 set -u
 keel=${KEEL_BIN:?}/keel
 . "$(dirname "${BASH_SOURCE[0]}")/../lib/tap.sh"
-plan 53
+plan 55
 tmp=$(mktemp -d /tmp/keel-cli.XXXXXX)
 at_exit 'rm -rf "$tmp"'
 json() { /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read().strip().splitlines()[-1]); print($1)"; }
@@ -120,4 +120,21 @@ if [[ $(id -u) -eq 0 ]] && command -v setpriv >/dev/null; then
   check "the summary reports fifo=false" test "$(json 'd["realtime"]["fifo"]' <"$tmp/out")" = False
 else
   for _ in 1 2 3 4; do skip "the unprivileged real-time checks need root and setpriv"; done
+fi
+
+# host services that delay wake-ups: DAMON sampling physical memory is reported (one warning
+# line, realtime.host_interference) exactly when this host runs it (read from sysfs here)
+damon_on=0
+for k in /sys/kernel/mm/damon/admin/kdamonds/[0-9]*; do
+  [[ $(cat "$k/state" 2>/dev/null) == on ]] || continue
+  for c in "$k"/contexts/[0-9]*; do [[ $(cat "$c/operations" 2>/dev/null) == paddr ]] && damon_on=$((damon_on + 1)); done
+done
+"$keel" run --duration 0.3 --quiet --no-dds --dis 127.0.0.1:3099 >"$tmp/out" 2>"$tmp/err"
+check "keel run reports $damon_on DAMON kdamond(s) sampling physical memory in realtime.host_interference" \
+  test "$(json 'sum("DAMON" in x for x in d["realtime"]["host_interference"])' <"$tmp/out")" -eq "$damon_on"
+if ((damon_on > 0)); then
+  check "and warns once, naming DAMON and the page that says what to do" \
+    test "$(grep -c 'host services delay real-time wake-ups (DAMON kdamond .*docs/realtime-host.md' "$tmp/err")" -eq 1
+else
+  check "and does not warn" test "$(grep -c 'host services delay' "$tmp/err")" -eq 0
 fi

@@ -77,6 +77,7 @@ print(f"{'case (' + rate + ' Hz, ' + round_secs + ' s a round, same time)':44s} 
       f" {'max us':>7s} {'emit max':>9s} {'emit mean':>10s} {'p99 / cyclictest':>17s}")
 rows, r99s, n99s, emit_max, emit_mean, nemit_max, nemit_mean, cpu_emit, ncpu_emit = [], [], [], [], [], [], [], [], []
 fifo = locked = pinned = True
+host = set()  # host services keel run found delaying wake-ups (DAMON sampling physical memory)
 for r in range(rounds):
     a, b = open(f"{tmp}/cpus.{r}").read().split()
     d, nd = summary(f"{tmp}/dds.{r}.json"), summary(f"{tmp}/nodds.{r}.json")
@@ -87,6 +88,7 @@ for r in range(rounds):
     L, E = d["lateness_us"], d["phase_time"]["emit"]
     rt = d.get("realtime", {})
     fifo, locked, pinned = fifo and rt.get("fifo"), locked and rt.get("memory_locked"), pinned and rt.get("pinned")
+    host.update(rt.get("host_interference", []))
     r99 = ratio(L["p99"], c["p99"])
     r99s.append(r99)
     emit_max.append(E["max_us"]); emit_mean.append(E["mean_us"]); cpu_emit.append(d["phase_cpu"]["emit"]["mean_us"])
@@ -110,6 +112,8 @@ if not r99s:
     sys.exit(0)
 med = statistics.median(r99s)
 nmed = statistics.median(n99s) if n99s else None
+if host:
+    print("host interference (keel run's warning): " + "; ".join(sorted(host)))
 print(f"keel DDS on / cyclictest p99 on the same CPU, median of {len(r99s)} rounds: {med:.2f}"
       f" (--no-dds: {fmt(nmed)}); load {load}")
 rec = {
@@ -120,7 +124,8 @@ rec = {
         "ratio": round(med, 3), "target": "<= 1.5", "loadavg": load,
         "note": f"{len(r99s)} rounds of {round_secs} s, p50/p99/max us: " + "; ".join(rows)
                 + f". --no-dds / its cyclictest median {fmt(nmed)}. keel fifo {fifo}, memory_locked {locked},"
-                  f" pinned {pinned}"},
+                  f" pinned {pinned}; host interference: {'; '.join(sorted(host)) or 'none found'}"
+                  " (docs/realtime-host.md)"},
     "dds_emit_max_us": {
         "value": round(max(emit_max), 1), "unit": "us, emit phase max, keel run 50 Hz DDS on",
         "floor": {"name": "emit phase max of keel run --no-dds (same time)",

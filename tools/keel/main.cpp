@@ -203,6 +203,10 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   const bool progress = progress_total_ticks > 0 && !o.quiet && isatty(STDERR_FILENO) != 0;
   topo.freeze();
   std::atomic<bool> rt_done{!realtime};
+  // Host services that delay wake-ups (DAMON sampling physical memory): read here, on the
+  // main thread, not on the kernel thread before its first tick.
+  std::vector<std::string> host_interference;
+  if (realtime) host_interference = keel::hal::host_interference();
   // The main thread waits for the kernel thread's end (prompt shutdown) or its next poll.
   std::mutex end_mu;
   std::condition_variable end_cv;
@@ -211,6 +215,7 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
     keel::kernel::name_this_thread("keel-kernel");
     if (realtime) {
       topo.realtime = keel::hal::apply_realtime(topo.config().realtime, locked);
+      topo.realtime->host_interference = std::move(host_interference);
       rt_done.store(true, std::memory_order_release);
     }
     topo.startup_ms = static_cast<double>(monotonic_ns() - g_main_entry_ns) / 1e6;
@@ -244,6 +249,7 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
     }
     if (realtime && !warned && rt_done.load(std::memory_order_acquire)) {
       if (auto w = topo.realtime->warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
+      if (auto w = topo.realtime->host_warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
       warned = true;
     }
     narrate();
@@ -254,6 +260,7 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   kernel_thread.join();
   if (realtime && !warned) {
     if (auto w = topo.realtime->warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
+    if (auto w = topo.realtime->host_warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
   }
   printer.poll(true);
   if (progress) print_progress(topo, progress_total_ticks, true);
