@@ -83,7 +83,9 @@ std::vector<std::string> host_interference(const std::string& sysfs) {
       const std::string us = attr(c / "monitoring_attrs/intervals/sample_us");
       uint64_t v = 0;
       const auto [ptr, err] = std::from_chars(us.data(), us.data() + us.size(), v);
-      if (err == std::errc() && ptr == us.data() + us.size()) line += " every " + std::to_string(v / 1000) + " ms";
+      if (err == std::errc() && ptr == us.data() + us.size()) {
+        line += " every " + (v % 1000 == 0 ? std::to_string(v / 1000) + " ms" : std::to_string(v) + " us");
+      }
       std::string actions;
       for (const auto& sc : numbered(c / "schemes")) actions += (actions.empty() ? "" : ",") + ident(attr(sc / "action"));
       if (!actions.empty()) line += " (schemes: " + actions + ")";

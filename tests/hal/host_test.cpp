@@ -34,13 +34,14 @@ struct FakeSysfs {
     std::ofstream(p) << text << '\n';
   }
   // A kdamond `n` in `state` with one context of `ops`, sampling every `sample_us`.
-  void kdamond(int n, const std::string& state, const std::string& ops, const std::string& sample_us,
-               const std::vector<std::string>& actions) {
+  void kdamond(int n, const std::string& state, const std::string& ops,
+               const std::string& sample_us, const std::vector<std::string>& actions) {
     const std::string k = std::to_string(n);
     put(k + "/state", state);
     put(k + "/contexts/0/operations", ops);
     put(k + "/contexts/0/monitoring_attrs/intervals/sample_us", sample_us);
-    for (size_t i = 0; i < actions.size(); ++i) put(k + "/contexts/0/schemes/" + std::to_string(i) + "/action", actions[i]);
+    for (size_t i = 0; i < actions.size(); ++i)
+      put(k + "/contexts/0/schemes/" + std::to_string(i) + "/action", actions[i]);
   }
   std::string root;
 };
@@ -54,7 +55,8 @@ TEST(HostInterference, ARunningPhysicalMemoryKdamondIsReportedWithItsPeriodAndSc
   s.kdamond(0, "on", "paddr", "500000", {"pageout"});
   const auto found = hal::host_interference(s.root);
   LONGS_EQUAL(1, found.size());
-  STRCMP_EQUAL("DAMON kdamond 0 samples physical memory every 500 ms (schemes: pageout)", found[0].c_str());
+  STRCMP_EQUAL("DAMON kdamond 0 samples physical memory every 500 ms (schemes: pageout)",
+               found[0].c_str());
   hal::RealtimeResult r;
   r.host_interference = found;
   CHECK(r.host_warning().find("DAMON kdamond 0") != std::string::npos);
@@ -83,16 +85,19 @@ TEST(HostInterference, HostileValuesAreNotCopiedThrough) {
   LONGS_EQUAL(1, found.size());
   // The period does not parse: left out; the action with a quote and braces prints as "?";
   // the long one is cut at 64 characters.
-  STRCMP_EQUAL(("DAMON kdamond 3 samples physical memory (schemes: ?," + std::string(64, 'a') + ")").c_str(),
-               found[0].c_str());
+  STRCMP_EQUAL(
+      ("DAMON kdamond 3 samples physical memory (schemes: ?," + std::string(64, 'a') + ")").c_str(),
+      found[0].c_str());
 }
 
 TEST(HostInterference, KdamondsAreReportedInNumericOrder) {
   FakeSysfs s;
   s.kdamond(10, "on", "paddr", "1000", {});
   s.kdamond(2, "on", "paddr", "2000", {});
+  s.kdamond(4, "on", "paddr", "250", {});  // below a millisecond: in microseconds, not "0 ms"
   const auto found = hal::host_interference(s.root);
-  LONGS_EQUAL(2, found.size());
+  LONGS_EQUAL(3, found.size());
   STRCMP_EQUAL("DAMON kdamond 2 samples physical memory every 2 ms", found[0].c_str());
-  STRCMP_EQUAL("DAMON kdamond 10 samples physical memory every 1 ms", found[1].c_str());
+  STRCMP_EQUAL("DAMON kdamond 4 samples physical memory every 250 us", found[1].c_str());
+  STRCMP_EQUAL("DAMON kdamond 10 samples physical memory every 1 ms", found[2].c_str());
 }
