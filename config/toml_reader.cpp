@@ -182,6 +182,18 @@ std::optional<std::string> escape_then_non_ascii(std::string_view t, size_t i, b
   return std::nullopt;
 }
 
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+// What a bare TOML value is made of: digits, letters (true, inf, nan, 0x1F, 1e5, T, Z), _ + - . :
+bool bare_value_char(char c) {
+  return is_digit(c) || (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_' || c == '+' || c == '-' ||
+         c == '.' || c == ':';
+}
+// YYYY-MM-DD: the date part of a date-time whose time follows a space.
+bool is_date(std::string_view s) {
+  return s.size() == 10 && is_digit(s[0]) && is_digit(s[1]) && is_digit(s[2]) && is_digit(s[3]) && s[4] == '-' &&
+         is_digit(s[5]) && is_digit(s[6]) && s[7] == '-' && is_digit(s[8]) && is_digit(s[9]);
+}
+
 std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) {
   auto key_start = [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
@@ -281,6 +293,40 @@ std::optional<std::pair<uint32_t, std::string>> screen_toml(std::string_view t) 
         continue;
       }
       return std::make_pair(line, std::string("non-ASCII character outside a string or comment"));
+    }
+    // A bare value (number, boolean, date, inf, nan) ends at a space, ',', ']', '}', '#' or the
+    // line's end; only a date and a time may be separated by one space. toml++ 3.3.0 reads on
+    // past anything else to classify the value and asks is_whitespace() of what it finds,
+    // which runs into TOML_UNREACHABLE for some non-ASCII code points ("x =00\0\0={\"h\0" and
+    // U+FCFF, tools/fuzz/key_file), and its date-time scan asserts on some sequences with a
+    // space in them ("h_min_= 10-------- 0#$A0-- pr", tools/fuzz/mission).
+    const bool value_pos = after_eq || (!open.empty() && open.back() == '[');
+    if (value_pos && bare_value_char(c)) {
+      size_t j = i;
+      while (j < n && bare_value_char(t[j])) ++j;
+      const std::string_view token = t.substr(i, j - i);
+      size_t k = j;
+      while (k < n && (t[k] == ' ' || t[k] == '\t')) ++k;
+      const bool ends = k >= n || t[k] == '\n' || t[k] == '\r' || t[k] == ',' || t[k] == ']' || t[k] == '}' ||
+                        t[k] == '#';
+      // A quote or a non-ASCII byte right after the value: the checks above say what is wrong.
+      const bool left_to_others = k < n && (t[k] == '"' || t[k] == '\'' || static_cast<unsigned char>(t[k]) >= 0x80);
+      const bool date_time = k > j && is_date(token) && k + 2 < n && is_digit(t[k]) && is_digit(t[k + 1]) && t[k + 2] == ':';
+      if (!ends && !left_to_others && !date_time) {
+        std::string what = "after the value '";
+        what.append(token.substr(0, 32));
+        what += token.size() > 32 ? "...'" : "'";
+        const auto u = static_cast<unsigned char>(t[k]);
+        char next[32];
+        std::snprintf(next, sizeof next, u > 0x20 && u < 0x7f ? " comes '%c'" : " comes byte 0x%02x", u);
+        what += next;
+        what += " (a value ends at a space, ',', ']', '}', '#' or the end of the line; only a date and a time may be "
+                "separated by a space)";
+        return std::make_pair(line, what);
+      }
+      prev = t[j - 1];
+      i = j;
+      continue;
     }
     prev = c;
     if (c == '=') {

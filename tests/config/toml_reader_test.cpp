@@ -257,3 +257,27 @@ TEST(TomlReader, AStringAfterADotInAValueIsASyntaxError) {
   auto doc = Document::parse_text("a.\"b\" = 1\n[t]\nc.'d' = { e.\"f\" = 2 }\n", "ok.toml", d);
   CHECK_TEXT(doc != nullptr, d.text().c_str());
 }
+
+// Regressions (make fuzz FUZZ_SECONDS=300, stop 22): a bare value followed by anything but a
+// space, ',', ']', '}', '#' or the line's end made toml++ 3.3.0 read on, into
+// TOML_UNREACHABLE in is_non_ascii_horizontal_whitespace (key_file: NUL bytes, then U+FCFF;
+// crew: '+' then '['), or into its date-time scan's assertion (mission: a space that does
+// not separate a date and a time). Each is a syntax error on its line; real date-times with
+// a space, and values before a comment, a comma or a bracket, still parse.
+TEST(TomlReader, ABareValueEndsAtASeparatorOrOnlyADateTimeHasASpace) {
+  const std::string nul_then_fcff("x =00\0\0={\"h\0\xef\xb3\xbf\0\0\x01\\\0", 20);
+  for (const std::string& text : {nul_then_fcff, std::string("p=[+[[[[\"jbenc@@\"]]]]]\n"),
+                                  std::string("h_min_= 10-------- 0#$A0-- pr"), std::string("x = 1 2\n"),
+                                  std::string("x = 12-01-01 07:00:00\n"), std::string("x = true{a = 1}\n")}) {
+    Diagnostics d;
+    CHECK_TEXT(Document::parse_text(text, "v.toml", d) == nullptr, text.c_str());
+    CHECK_TEXT(d.lines().size() == 1 && d.lines()[0].rfind("v.toml:1: TOML syntax error: after the value '", 0) == 0,
+               d.text().c_str());
+  }
+  Diagnostics d;
+  auto doc = Document::parse_text(
+      "a = 1979-05-27 07:32:00Z\nb = 1979-05-27 07:32:00 # local\nc = [1979-05-27 07:32:00, 2, -3.5e+2]\n"
+      "d = {e = 0x1F, f = inf} # x\ng = [true,false]\nh = 1_000 \n",
+      "ok.toml", d);
+  CHECK_TEXT(doc != nullptr, d.text().c_str());
+}
