@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 #include <system_error>
 
 namespace keel::hal {
@@ -54,6 +55,12 @@ std::string ident(const std::string& v) {
   const bool ok = !v.empty() && std::all_of(v.begin(), v.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; });
   return ok ? v : "?";
 }
+// `s` as a whole decimal number (no sign, nothing after it); false when it is not one.
+template <typename T>
+bool whole_number(std::string_view s, T& out) {
+  const auto [ptr, err] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return err == std::errc() && ptr == s.data() + s.size();
+}
 // Numbered subdirectories of `dir` (kdamonds/0, contexts/0, ...), in order.
 std::vector<std::filesystem::path> numbered(const std::filesystem::path& dir) {
   std::vector<std::pair<unsigned, std::filesystem::path>> v;
@@ -61,8 +68,7 @@ std::vector<std::filesystem::path> numbered(const std::filesystem::path& dir) {
   for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string n = it->path().filename().string();
     unsigned k = 0;
-    const auto [ptr, err] = std::from_chars(n.data(), n.data() + n.size(), k);
-    if (err == std::errc() && ptr == n.data() + n.size() && it->is_directory(ec)) v.emplace_back(k, it->path());
+    if (whole_number(n, k) && it->is_directory(ec)) v.emplace_back(k, it->path());
   }
   std::sort(v.begin(), v.end());
   std::vector<std::filesystem::path> out;
@@ -82,8 +88,7 @@ std::vector<std::string> host_interference(const std::string& sysfs) {
       std::string line = "DAMON kdamond " + d.filename().string() + " samples physical memory";
       const std::string us = attr(c / "monitoring_attrs/intervals/sample_us");
       uint64_t v = 0;
-      const auto [ptr, err] = std::from_chars(us.data(), us.data() + us.size(), v);
-      if (err == std::errc() && ptr == us.data() + us.size()) {
+      if (whole_number(us, v)) {
         line += " every " + (v % 1000 == 0 ? std::to_string(v / 1000) + " ms" : std::to_string(v) + " us");
       }
       std::string actions;

@@ -75,9 +75,28 @@ ratio = lambda a, b: a / b if b else None
 fmt = lambda x: "-" if x is None else f"{x:.2f}"
 print(f"{'case (' + rate + ' Hz, ' + round_secs + ' s a round, same time)':44s} {'p50 us':>7s} {'p99 us':>7s}"
       f" {'max us':>7s} {'emit max':>9s} {'emit mean':>10s} {'p99 / cyclictest':>17s}")
-rows, r99s, n99s, emit_max, emit_mean, nemit_max, nemit_mean, cpu_emit, ncpu_emit = [], [], [], [], [], [], [], [], []
+rows = []
 fifo = locked = pinned = True
 host = set()  # host services keel run found delaying wake-ups (DAMON sampling physical memory)
+# Per case (DDS on, --no-dds): the rounds' p99 ratios to the same CPU's cyclictest, emit max
+# and mean (wall), emit CPU mean.
+dds = {"r99": [], "emit_max": [], "emit_mean": [], "cpu_emit": []}
+nodds = {"r99": [], "emit_max": [], "emit_mean": [], "cpu_emit": []}
+
+def case(r, cpu, label, row_label, s, c, acc):
+    """One keel run beside its cyclictest: prints both lines, records the figures in acc, and
+    returns the round's row for the note."""
+    L, E = s["lateness_us"], s["phase_time"]["emit"]
+    r99 = ratio(L["p99"], c["p99"])
+    acc["r99"].append(r99)
+    acc["emit_max"].append(E["max_us"]); acc["emit_mean"].append(E["mean_us"])
+    acc["cpu_emit"].append(s["phase_cpu"]["emit"]["mean_us"])
+    print(f"{'round ' + str(r) + ' CPU ' + cpu + ': cyclictest -p50':44s} {c['p50']:7d} {c['p99']:7d} {c['max']:7d}")
+    print(f"{'round ' + str(r) + ' CPU ' + cpu + ': ' + label:44s} {L['p50']:7d} {L['p99']:7d} {L['max']:7d}"
+          f" {E['max_us']:9.1f} {E['mean_us']:10.2f} {fmt(r99):>17s}")
+    return (f"cpu{cpu}: {row_label} {L['p50']}/{L['p99']}/{L['max']} cyclictest {c['p50']}/{c['p99']}/{c['max']}"
+            f" ({fmt(r99)})")
+
 for r in range(rounds):
     a, b = open(f"{tmp}/cpus.{r}").read().split()
     d, nd = summary(f"{tmp}/dds.{r}.json"), summary(f"{tmp}/nodds.{r}.json")
@@ -85,28 +104,16 @@ for r in range(rounds):
     if not d.get("lateness_us") or not c:
         print(f"round {r}: incomplete (keel run with DDS or its cyclictest produced no figures)")
         continue
-    L, E = d["lateness_us"], d["phase_time"]["emit"]
     rt = d.get("realtime", {})
     fifo, locked, pinned = fifo and rt.get("fifo"), locked and rt.get("memory_locked"), pinned and rt.get("pinned")
     host.update(rt.get("host_interference", []))
-    r99 = ratio(L["p99"], c["p99"])
-    r99s.append(r99)
-    emit_max.append(E["max_us"]); emit_mean.append(E["mean_us"]); cpu_emit.append(d["phase_cpu"]["emit"]["mean_us"])
-    print(f"{'round ' + str(r) + ' CPU ' + a + ': cyclictest -p50':44s} {c['p50']:7d} {c['p99']:7d} {c['max']:7d}")
-    print(f"{'round ' + str(r) + ' CPU ' + a + ': keel run, DDS on':44s} {L['p50']:7d} {L['p99']:7d} {L['max']:7d}"
-          f" {E['max_us']:9.1f} {E['mean_us']:10.2f} {fmt(r99):>17s}")
-    row = f"r{r} cpu{a}: keel {L['p50']}/{L['p99']}/{L['max']} cyclictest {c['p50']}/{c['p99']}/{c['max']} ({fmt(r99)})"
-    NL = nd.get("lateness_us", {})
-    if NL and cb:
-        NE = nd["phase_time"]["emit"]
-        n99 = ratio(NL["p99"], cb["p99"])
-        n99s.append(n99)
-        nemit_max.append(NE["max_us"]); nemit_mean.append(NE["mean_us"]); ncpu_emit.append(nd["phase_cpu"]["emit"]["mean_us"])
-        print(f"{'round ' + str(r) + ' CPU ' + b + ': cyclictest -p50':44s} {cb['p50']:7d} {cb['p99']:7d} {cb['max']:7d}")
-        print(f"{'round ' + str(r) + ' CPU ' + b + ': keel run --no-dds':44s} {NL['p50']:7d} {NL['p99']:7d} {NL['max']:7d}"
-              f" {NE['max_us']:9.1f} {NE['mean_us']:10.2f} {fmt(n99):>17s}")
-        row += f"; cpu{b}: --no-dds {NL['p50']}/{NL['p99']}/{NL['max']} cyclictest {cb['p50']}/{cb['p99']}/{cb['max']} ({fmt(n99)})"
+    row = f"r{r} " + case(r, a, "keel run, DDS on", "keel", d, c, dds)
+    if nd.get("lateness_us") and cb:
+        row += "; " + case(r, b, "keel run --no-dds", "--no-dds", nd, cb, nodds)
     rows.append(row)
+r99s, n99s = dds["r99"], nodds["r99"]
+emit_max, emit_mean, cpu_emit = dds["emit_max"], dds["emit_mean"], dds["cpu_emit"]
+nemit_max, nemit_mean, ncpu_emit = nodds["emit_max"], nodds["emit_mean"], nodds["cpu_emit"]
 if not r99s:
     print("dds_rt_bench: incomplete (no round produced figures)")
     sys.exit(0)
