@@ -228,6 +228,12 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   });
   keel::app::StatusPrinter printer(topo.kernel(), o.quiet || progress, &topo.io_alarms());
   bool warned = false;
+  // What the real-time set-up was refused, and the host services that delay wake-ups.
+  const auto print_realtime_warnings = [&topo] {
+    for (const std::string& w : {topo.realtime->warning(), topo.realtime->host_warning()}) {
+      if (!w.empty()) std::cerr << "keel: " << w << '\n';
+    }
+  };
   size_t narrated = 0;  // demo script steps printed
   auto narrate = [&] {
     auto* demo = topo.demo_runner();
@@ -248,8 +254,7 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
       end_cv.wait_for(lk, poll_period, [&] { return ended; });
     }
     if (realtime && !warned && rt_done.load(std::memory_order_acquire)) {
-      if (auto w = topo.realtime->warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
-      if (auto w = topo.realtime->host_warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
+      print_realtime_warnings();
       warned = true;
     }
     narrate();
@@ -259,8 +264,7 @@ int run_topology(keel::app::Topology& topo, const CommonRun& o, bool realtime,
   }
   kernel_thread.join();
   if (realtime && !warned) {
-    if (auto w = topo.realtime->warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
-    if (auto w = topo.realtime->host_warning(); !w.empty()) std::cerr << "keel: " << w << '\n';
+    print_realtime_warnings();
   }
   printer.poll(true);
   if (progress) print_progress(topo, progress_total_ticks, true);
